@@ -81,9 +81,11 @@ void Engine::restart_cueing() noexcept { washout_.reset(); }
 
 void Engine::commanded_motion() noexcept {
   const LegState& cmd = out_.legs_command;
+  // Not limiting, the guard tracks the request to ~1e-7 m; 1 µm and 0.1 mm/s keep the
+  // decision from flickering on that residual.
   const bool follows = cueing_ && !guard_.active() &&
-                       (cmd.length - out_.legs_desired.length).cwiseAbs().maxCoeff() < 1e-7 &&
-                       (cmd.velocity - out_.legs_desired.velocity).cwiseAbs().maxCoeff() < 1e-6;
+                       (cmd.length - out_.legs_desired.length).cwiseAbs().maxCoeff() < 1e-6 &&
+                       (cmd.velocity - out_.legs_desired.velocity).cwiseAbs().maxCoeff() < 1e-4;
   if (follows) {  // the command is the washout's request: use its exact motion
     out_.command = out_.washout.platform;
     fk_command_fresh_ = false;
@@ -109,19 +111,13 @@ void Engine::commanded_motion() noexcept {
   out_.command = m;
 }
 
-void Engine::actual_motion(const LegVector& load) noexcept {
+void Engine::actual_motion(const LegVector& velocity_before) noexcept {
   const PlantState& s = plant_->state();
   out_.plant = s;
-  // Leg accelerations from the plant's own equation of motion (eq. 4.4).
-  const HydraulicActuatorModel& am = plant_->model();
-  LegVector f;
-  for (Eigen::Index k = 0; k < 6; ++k) f[k] = am.actuator_force(s.length[k], s.velocity[k], s.pressure[k]);
-  if (config_.servo.plant.load_model == LoadModel::Coupled) {
-    const Matrix6 M = config_.hydraulics.moving_mass * Matrix6::Identity() + coupled_load_.inertia;
-    out_.leg_acceleration = M.ldlt().solve(f - coupled_load_.bias);
-  } else {
-    out_.leg_acceleration = (f - load) / config_.hydraulics.moving_mass;
-  }
+  // Leg accelerations: the plant's mean over the tick, from its own leg velocities. (The
+  // equation of motion at the tick's end instant samples the light piston's ringing near the
+  // rod mode, ~200 Hz, which aliases at 1 kHz: the OMCT's whole chain showed it.)
+  out_.leg_acceleration = (s.velocity - velocity_before) / config_.dt;
   PlatformPose pose;
   out_.fk = fk_actual_.solve(s.length, pose);
   if (out_.fk.status != FkStatus::Converged && out_.fk.status != FkStatus::NearSingular) {
@@ -191,7 +187,13 @@ EngineStatus Engine::step_legs(const LegState& desired) noexcept {
 void Engine::finish_tick() noexcept {
   const double dt = config_.dt;
   const double g = config_.washout.gravity;
+  // The servo's reference is the commanded state at the start of the coming period (the
+  // last command) with this period's acceleration, which the guard holds constant over the
+  // tick: its velocity feedforward A·(L̇ + L̈·dt/2) is then exactly the mean flow the legs
+  // need, and its error compares lengths at the same instant (no one-tick lead).
+  LegState servo_reference = out_.legs_command;
   out_.legs_command = guard_.step(out_.legs_desired);
+  servo_reference.acceleration = out_.legs_command.acceleration;
   if (guard_.active()) {
     ++guard_ticks_;
     raise(out_.status, EngineCode::GuardActive, kEngineGuardActive);
@@ -210,7 +212,8 @@ void Engine::finish_tick() noexcept {
 
   if (plant_) {
     // Servo on the measured lengths, then one plant period with the currents held.
-    out_.valve_current = servo_.update(out_.legs_command, plant_->leg_length(), out_.force, supply_pressure_, dt);
+    out_.valve_current = servo_.update(servo_reference, plant_->leg_length(), out_.force, supply_pressure_, dt);
+    const LegVector velocity_before = plant_->leg_velocity();
     LegVector load = reference_actuator_load(out_.force, out_.legs_command, config_.hydraulics);
     PlantStatus ps;
     if (config_.servo.plant.load_model == LoadModel::Coupled) {
@@ -228,7 +231,7 @@ void Engine::finish_tick() noexcept {
     if (is_error(ps)) raise(out_.status, EngineCode::PlantFailed, kEnginePlantFailed);
     capacity_.record(plant_->mean_load_flow(), plant_->load_pressure(), plant_->supply_pressure(),
                      pc.current_saturated, dt);
-    actual_motion(load);
+    actual_motion(velocity_before);
   } else {
     // A real motion base: the command is what is sent; the "actual" motion is the command.
     out_.plant.length = out_.legs_command.length;

@@ -83,10 +83,16 @@ TEST_CASE("engine: tracking on the thesis cases, PID alone and with feedforward"
     pid.servo.servo.force_feedforward = false;
     const CaseRun a = run_case(pid, which);
     const CaseRun b = run_case(shipped(), which);
-    INFO("case " << which << ": PID alone " << a.max_leg_error * 1e3 << " mm, with feedforward "
-                 << b.max_leg_error * 1e3 << " mm");
+    INFO("case " << which << ": leg error PID alone " << a.max_leg_error * 1e3 << " mm, with feedforward "
+                 << b.max_leg_error * 1e3 << " mm; position error PID alone " << a.max_pos_error * 1e3
+                 << " mm, with feedforward " << b.max_pos_error * 1e3 << " mm; angle error PID alone "
+                 << a.max_angle_error * 180 / M_PI << " deg, with feedforward " << b.max_angle_error * 180 / M_PI
+                 << " deg");
     CHECK(a.max_leg_error < (which == 1 ? 2.0e-3 : 1.6e-3));
-    CHECK(b.max_leg_error < 0.2e-3);
+    // The goal was 0.2 mm; the feedforward uses the plant's own model, so it does far
+    // better (measured 0.5 µm and 6 µm). 20 µm catches a servo reference one tick ahead of
+    // the plant (that gave 0.12 and 0.16 mm).
+    CHECK(b.max_leg_error < 0.02e-3);
     CHECK(b.max_leg_error < 0.5 * a.max_leg_error);
   }
 }

@@ -27,8 +27,10 @@ Deviation deviation(std::complex<double> measured, std::complex<double> expected
   return {std::abs(std::abs(measured) / std::abs(expected) - 1.0), std::abs(std::arg(measured / expected)) * 180 / M_PI};
 }
 
-// Every test at every frequency, cueing chain (plant off): within 1 % and 1° of the exact
-// discrete response of the linear filters, no limit touched, steady.
+// Every test at every frequency, cueing chain (plant off): within 0.5 % and 0.2° of the
+// exact discrete response of the linear filters, no limit touched, steady. (Measured 0.05 %
+// and 0.03°; 0.2° catches the half tick of acceleration lag, 0.45° at 15.85 rad/s, that the
+// engine once had when it fell back to the FK of the guard's legs.)
 void check_against_linear_filters(const char* file, const OmctOptions& opt) {
   const EngineConfig c = engine_config(file, false);
   const ClassicalWashout washout(omct_engine_config(c).washout, c.dt);
@@ -44,8 +46,8 @@ void check_against_linear_filters(const char* file, const OmctOptions& opt) {
               << std::abs(p.cueing) << " ∠" << std::arg(p.cueing) * 180 / M_PI << "°, linear filters " << std::abs(H)
               << " ∠" << std::arg(H) * 180 / M_PI << "°; limits " << omct_limit_names(p.cueing_limits));
     CHECK(p.cueing_limits == kOmctNone);
-    CHECK(d.gain < 0.01);
-    CHECK(d.phase_deg < 1.0);
+    CHECK(d.gain < 0.005);
+    CHECK(d.phase_deg < 0.2);
   }
   WARN(file << ": worst cueing-chain deviation from the exact discrete response: gain " << worst.gain * 100
             << " %, phase " << worst.phase_deg << "°");
@@ -76,15 +78,15 @@ TEST_CASE("OMCT: the twelve frequencies and the amplitude schedules", "[omct]") 
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("--cycles"));
 }
 
-TEST_CASE("OMCT: default tuning, cueing chain within 1 % and 1° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: default tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
   check_against_linear_filters("motioncue.toml", OmctOptions::short_run());
 }
 
-TEST_CASE("OMCT: conservative tuning, cueing chain within 1 % and 1° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: conservative tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
   check_against_linear_filters("motioncue_conservative.toml", OmctOptions::short_run());
 }
 
-TEST_CASE("OMCT: aggressive tuning, cueing chain within 1 % and 1° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: aggressive tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
   check_against_linear_filters("motioncue_aggressive.toml", OmctOptions::short_run());
 }
 
@@ -144,9 +146,11 @@ TEST_CASE("OMCT: a large input touches the tilt rate limit, is reported, and is 
   CHECK(deviation(p.cueing, omct_linear_response(washout, big, 3.0, opt)).gain > 0.05);
 }
 
-TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.5 % and 1.5°", "[omct][whole]") {
-  // The shipped plant (reference load model), fixed-step integrator: the actual pose is the
-  // forward kinematics of the plant's leg lengths.
+TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.1 % and 0.1°", "[omct][whole]") {
+  // The shipped plant (reference load model): the actual pose is the forward kinematics of
+  // the plant's leg lengths. The servo's reference is the command at the start of each
+  // period; when it was the command at its end, the attitude led by one tick (0.91° at
+  // 15.85 rad/s, docs/evaluation.md), which this bound catches.
   const EngineConfig c = engine_config("motioncue.toml", true);
   const OmctOptions opt = OmctOptions::short_run();
   for (const char* name : {"pitch", "yaw"})
@@ -157,31 +161,36 @@ TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.5 
                 << "°; limits " << omct_limit_names(p.whole_limits));
       REQUIRE(p.has_whole);
       CHECK(p.whole_limits == kOmctNone);
-      CHECK(std::abs(std::abs(r) - 1.0) < 0.005);
-      CHECK(std::abs(std::arg(r)) * 180 / M_PI < 1.5);
+      CHECK(std::abs(std::abs(r) - 1.0) < 0.001);
+      CHECK(std::abs(std::arg(r)) * 180 / M_PI < 0.1);
     }
 }
 
-TEST_CASE("OMCT: with the coupled load model the whole chain's specific force follows the cueing chain", "[omct][whole]") {
-  // Specific force needs the actual acceleration (the plant's equation of motion through
-  // J⁻¹). With the platform's inertia coupled into the actuators it follows the command
-  // within 2 % and 2° up to 15.85 rad/s (docs/evaluation.md: the reference load model's
-  // accelerations do not). Pitch → surge at the head is the small difference of the {P}
-  // origin's acceleration and α × (R h) (the head is 1 m above {P}): at 15.85 rad/s each is
-  // about 15 times the result, so 5 % there.
-  EngineConfig c = engine_config("motioncue.toml", true);
-  c.servo.plant.load_model = LoadModel::Coupled;
-  const OmctOptions opt = OmctOptions::short_run();
-  for (const char* name : {"surge", "heave", "pitch_to_surge"})
-    for (int k : {2, 8, 11}) {
-      const OmctPoint p = run_omct_point(c, omct_test(name), omct_frequency(k), opt);
-      const std::complex<double> r = p.whole / p.cueing;
-      INFO(name << " at " << p.omega << " rad/s: whole/cueing " << std::abs(r) << " ∠" << std::arg(r) * 180 / M_PI
-                << "°; limits " << omct_limit_names(p.whole_limits));
-      CHECK(p.whole_limits == kOmctNone);
-      CHECK(std::abs(std::abs(r) - 1.0) < (std::string(name) == "pitch_to_surge" && k == 11 ? 0.05 : 0.02));
-      CHECK(std::abs(std::arg(r)) * 180 / M_PI < 2.0);
-    }
+TEST_CASE("OMCT: with either load model the whole chain's specific force follows the cueing chain", "[omct][whole]") {
+  // Specific force needs the actual acceleration, the plant's mean over each tick (its leg
+  // velocities' change) through J⁻¹: within 2 % and 1° up to 15.85 rad/s, with the reference
+  // load model (the thesis's) and with the platform's inertia coupled into the actuators.
+  // (Taken from the equation of motion at the tick's end instead, the reference model's
+  // piston ringing near 217 Hz aliased in: heave −15 %, pitch → surge ×4.5 at 15.85 rad/s.)
+  // Pitch → surge at the head is the small difference of the {P} origin's acceleration and
+  // α × (R h) (the head is 1 m above {P}), about 15 times smaller than each; the mean over a
+  // tick lags by half a tick, 0.45° at 15.85 rad/s.
+  for (LoadModel model : {LoadModel::Reference, LoadModel::Coupled}) {
+    EngineConfig c = engine_config("motioncue.toml", true);
+    c.servo.plant.load_model = model;
+    const OmctOptions opt = OmctOptions::short_run();
+    for (const char* name : {"surge", "heave", "pitch_to_surge"})
+      for (int k : {2, 8, 11}) {
+        const OmctPoint p = run_omct_point(c, omct_test(name), omct_frequency(k), opt);
+        const std::complex<double> r = p.whole / p.cueing;
+        INFO((model == LoadModel::Coupled ? "coupled" : "reference")
+             << " load model, " << name << " at " << p.omega << " rad/s: whole/cueing " << std::abs(r) << " ∠"
+             << std::arg(r) * 180 / M_PI << "°; limits " << omct_limit_names(p.whole_limits));
+        CHECK(p.whole_limits == kOmctNone);
+        CHECK(std::abs(std::abs(r) - 1.0) < 0.02);
+        CHECK(std::abs(std::arg(r)) * 180 / M_PI < 1.0);
+      }
+  }
 }
 
 TEST_CASE("OMCT: phases are unwrapped next to the model's", "[omct]") {

@@ -41,7 +41,7 @@ struct EngineOutput {
   LegVector force = LegVector::Zero();  ///< N, inverse dynamics at the command (+ pushes the platform away)
   LegVector valve_current = LegVector::Zero();  ///< A (plant on)
   PlantState plant;                 ///< actual leg length, velocity, load pressure (plant on; = command when off)
-  LegVector leg_acceleration = LegVector::Zero();  ///< m/s², actual (from the plant's equation of motion)
+  LegVector leg_acceleration = LegVector::Zero();  ///< m/s², actual: the plant's mean over the tick
   PlatformMotion actual;            ///< FK of the actual lengths; twist and acceleration through J⁻¹
   FkResult fk;                      ///< of the actual pose
   HeadMotion simulator_head;        ///< at the driver's head on the simulator (actual motion)
@@ -97,7 +97,7 @@ class Engine {
   void begin_tick(EngineStatus& status) noexcept;
   void finish_tick() noexcept;
   void commanded_motion() noexcept;
-  void actual_motion(const LegVector& load) noexcept;
+  void actual_motion(const LegVector& velocity_before) noexcept;
 
   EngineConfig config_;
   PlatformModel model_;
