@@ -25,7 +25,7 @@ struct OmctArgs {
   int jobs = 0;
   bool no_figures = false, quiet = false;
   // Overrides of the run's length (else those of --short or the full run).
-  double settle_s = NAN, min_block_s = NAN, tolerance = NAN;
+  double settle_s = NAN, min_block_s = NAN, tolerance = NAN, whole_tolerance = NAN;
   int cycles = -1, max_blocks = -1;
 };
 
@@ -42,6 +42,7 @@ int run(const OmctArgs& a) {
   if (std::isfinite(a.settle_s)) o.settle = a.settle_s;
   if (std::isfinite(a.min_block_s)) o.min_block = a.min_block_s;
   if (std::isfinite(a.tolerance)) o.tolerance = a.tolerance;
+  if (std::isfinite(a.whole_tolerance)) o.whole_tolerance = a.whole_tolerance;
   if (a.cycles >= 0) o.cycles = a.cycles;
   if (a.max_blocks >= 0) o.max_blocks = a.max_blocks;
   o.ramp = std::min(o.ramp, o.settle);
@@ -124,7 +125,9 @@ void add_omct_command(CLI::App& app, int& exit_code) {
   r->add_option("--settle-s", a->settle_s, "Seconds before the first measurement block");
   r->add_option("--cycles", a->cycles, "Minimum whole periods per measurement block");
   r->add_option("--min-block-s", a->min_block_s, "Minimum seconds per measurement block");
-  r->add_option("--tolerance", a->tolerance, "Steady when two blocks differ by at most this fraction");
+  r->add_option("--tolerance", a->tolerance, "Cueing chain steady when two blocks differ by at most this fraction");
+  r->add_option("--whole-tolerance", a->whole_tolerance,
+                "Whole chain (servo and plant) steady when two blocks differ by at most this fraction");
   r->add_option("--max-blocks", a->max_blocks, "Most measurement blocks per frequency");
   r->add_option("--jobs", a->jobs, "Parallel engines (default: one per core)")->check(CLI::Range(1, 256));
   r->add_flag("--no-figures", a->no_figures, "Do not draw the Bode plots");

@@ -181,6 +181,7 @@ OmctOptions OmctOptions::short_run() {
   o.cycles = 1;
   o.min_block = 1.0;
   o.tolerance = 1e-3;
+  o.whole_tolerance = 1e-3;
   o.max_blocks = 4;
   return o;
 }
@@ -195,6 +196,7 @@ void OmctOptions::validate() const {
   if (!(cycles >= 1 && cycles <= 1000)) fail("--cycles", cycles, "in [1, 1000]");
   if (!(min_block >= 0.0 && min_block <= 3600.0)) fail("--min-block-s", min_block, "in [0, 3600] s");
   if (!(tolerance > 0.0 && tolerance < 1.0)) fail("--tolerance", tolerance, "in (0, 1)");
+  if (!(whole_tolerance > 0.0 && whole_tolerance < 1.0)) fail("--whole-tolerance", whole_tolerance, "in (0, 1)");
   if (!(max_blocks >= 2 && max_blocks <= 1000)) fail("--max-blocks", max_blocks, "in [2, 1000]");
   if (!(input_delay >= 0.0 && input_delay <= 10.0)) fail("--input-delay-ms", input_delay * 1e3, "in [0, 10000] ms");
   if (!(ramp >= 0.0 && ramp <= settle)) fail("--ramp-s", ramp, "in [0, settle] s (the fade-in ends before the measurement)");
@@ -253,7 +255,7 @@ OmctPoint run_omct_point(const EngineConfig& config, const OmctTest& test, doubl
     const cd Hc = c_bin.value() / U, Hw = w_bin.value() / U;
     if (block > 0) {
       steady_c = close(Hc, prev_c, opt.tolerance);
-      if (r.has_whole) steady_w = close(Hw, prev_w, opt.tolerance);
+      if (r.has_whole) steady_w = close(Hw, prev_w, opt.whole_tolerance);
     }
     prev_c = Hc;
     prev_w = Hw;

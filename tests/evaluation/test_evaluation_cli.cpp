@@ -106,8 +106,12 @@ TEST_CASE("omct: a bad option or test name is refused, naming it, and writes not
   r = motioncue_cli("omct --short --tests pitch,nope --out " + q(dir.path / "b"), dir.path);
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("'nope' is not an OMCT test") && Catch::Contains("pitch_to_surge"));
+  r = motioncue_cli("omct --short --whole-tolerance 2 --out " + q(dir.path / "c"), dir.path);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--whole-tolerance") && Catch::Contains("is 2") && Catch::Contains("(0, 1)"));
   CHECK(!fs::exists(dir.path / "a" / "omct.csv"));
   CHECK(!fs::exists(dir.path / "b" / "omct.csv"));
+  CHECK(!fs::exists(dir.path / "c" / "omct.csv"));
 }
 
 TEST_CASE("omct: a 50 ms input delay lags every point by ω·τ (one test, cueing chain)", "[omct][cli][delay]") {

@@ -100,9 +100,14 @@ struct OmctOptions {
   /// Each block spans the smallest whole number of periods ≥ max(cycles periods, min_block s).
   int cycles = 3;
   double min_block = 10.0;
-  /// Steady when two consecutive blocks' responses differ by ≤ tolerance·|H| (each chain;
-  /// the plant's own numerical noise, CVODE at rtol 1e-5, needs a few 1e-4).
+  /// Steady when two consecutive blocks' responses differ by ≤ tolerance·|H|: the cueing
+  /// chain (deterministic, exact filters) with `tolerance`, the whole chain with
+  /// `whole_tolerance`. The plant's own numerical noise (CVODE at rtol 1e-5) in its mean
+  /// leg accelerations, (L̇(t+dt) − L̇(t))/dt, left pitch → surge and roll → sway at
+  /// 15.85 rad/s, where the head's specific force is a difference of terms 15 times larger,
+  /// 6e-4 apart block to block (fixed-step RK4: steady).
   double tolerance = 3e-4;
+  double whole_tolerance = 1e-3;
   int max_blocks = 8;
   /// A pure transport delay of the vehicle input (s, rounded to whole ticks): the engine
   /// receives the sample of `input_delay` ago; the DFT input is the undelayed sinusoid.
@@ -111,7 +116,7 @@ struct OmctOptions {
   bool rotation_tilts_gravity = true;
 
   /// CI's shortened run: fewer cycles per frequency (settle 10 s with a 3 s fade-in,
-  /// blocks ≥ 1 period and ≥ 1 s, tolerance 1e-3, at most 4 blocks).
+  /// blocks ≥ 1 period and ≥ 1 s, both tolerances 1e-3, at most 4 blocks).
   static OmctOptions short_run();
   /// The full run (the defaults above).
   static OmctOptions full_run() { return OmctOptions{}; }

@@ -21,9 +21,9 @@ class ConfigError : public std::runtime_error {
  private:
   static std::string format(const std::string& file, int line, const std::string& key,
                             const std::string& message) {
-    std::string s = file;
+    std::string s = file;  // no file (a command-line value): "key: message"
     if (line > 0) s += ":" + std::to_string(line);
-    s += ": ";
+    if (!s.empty()) s += ": ";
     if (!key.empty()) s += key + ": ";
     return s + message;
   }
