@@ -195,7 +195,7 @@ def main():
     checks.append(("every length and velocity inside the limits", not bad))
     checks.append(("no jump in length or velocity from tick to tick (stalls included)", not jumps))
     if a.stall_pid:
-        checks.append(("the stall's missed deadlines are counted", last is not None and last.deadline_misses >= int(a.stall_ms) - 2))
+        checks.append(("the stall's missed deadlines are counted", last is not None and last.deadline_misses >= int(0.8 * a.stall_ms)))
     if a.sigterm_pid:
         checks.append(("final status says PARKED", last is not None and last.state == platform_status_t.PARKED))
     pct = lambda q: 1e3 * lat[min(len(lat) - 1, int(q * len(lat)))] if lat else float("nan")

@@ -11,8 +11,11 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 python="$src/.venv/bin/python"
 [[ -x "$python" ]] || { echo "missing $python: scripts/setup.sh creates the venv with lcm==1.5.3"; exit 1; }
 
-# Multicast needs a route on lo (ttl=0 keeps the traffic on this host).
-if ! ip route show table all | grep -qE "^(multicast )?224\.0\.0\.0/4 dev lo"; then
+# Multicast needs a route on lo (ttl=0 keeps the traffic on this host). The table is read
+# into a variable first: `ip route | grep -q` under pipefail fails when grep's early exit
+# gives ip a SIGPIPE, and the route would then be "added" twice.
+routes=$(ip route show table all)
+if ! grep -qE "^(multicast )?224\.0\.0\.0/4 dev lo" <<<"$routes"; then
   sudo=""; [[ $(id -u) -eq 0 ]] || sudo=sudo
   echo "adding the multicast route: ip route add 224.0.0.0/4 dev lo"
   $sudo ip route add 224.0.0.0/4 dev lo
