@@ -2,28 +2,14 @@
 
 #include "motioncue/io/cueing_config.hpp"
 #include "motioncue/io/vehicle_config.hpp"
-#include "support/test_support.hpp"
+#include "support/config_error_support.hpp"
 
 using namespace motioncue;
 
 namespace {
 template <class Load>
 ConfigError load_modified(const std::string& rel, const std::string& from, const std::string& to, Load load) {
-  std::string text = test::read_file(test::config_dir() / rel);
-  const auto pos = text.find(from);
-  REQUIRE(pos != std::string::npos);
-  text.replace(pos, from.size(), to);
-  test::TempDir dir;
-  const auto file = dir.path / "bad.toml";
-  test::write_file(file, text);
-  try {
-    (void)load(file);
-  } catch (const ConfigError& e) {
-    CHECK(e.file() == file.string());
-    return e;
-  }
-  FAIL("no ConfigError for: " << to);
-  throw;
+  return test::load_modified_config(rel, from, to, load);
 }
 const auto washout = [](const std::filesystem::path& f) { return load_washout_params(f); };
 const auto vehicle = [](const std::filesystem::path& f) { return load_vehicle_params(f); };

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "motioncue/io/platform_config.hpp"
-#include "support/test_support.hpp"
+#include "support/config_error_support.hpp"
 
 using namespace motioncue;
 
@@ -17,22 +17,7 @@ const std::string& default_text() {
 // Replaces `from` (which must occur) in the default file by `to`, loads it, and returns
 // the ConfigError it must raise.
 ConfigError load_modified(const std::string& from, const std::string& to) {
-  std::string text = default_text();
-  const auto pos = text.find(from);
-  REQUIRE(pos != std::string::npos);
-  text.replace(pos, from.size(), to);
-  test::TempDir dir;
-  const auto file = dir.path / "bad.toml";
-  test::write_file(file, text);
-  try {
-    (void)load_platform(file);
-  } catch (const ConfigError& e) {
-    CHECK(e.file() == file.string());
-    CHECK(std::string(e.what()).find(file.string()) != std::string::npos);
-    return e;
-  }
-  FAIL("no ConfigError for: " << to);
-  throw;  // unreachable
+  return test::load_modified_config("platforms/default.toml", from, to, [](const auto& f) { return load_platform(f); });
 }
 
 int line_in_default(const std::string& needle) { return test::line_of(default_text(), needle); }

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "motioncue/io/servo_config.hpp"
-#include "support/test_support.hpp"
+#include "support/config_error_support.hpp"
 
 using namespace motioncue;
 
@@ -15,21 +15,7 @@ const std::string& default_text() {
 }
 
 ConfigError load_modified(const std::string& from, const std::string& to) {
-  std::string text = default_text();
-  const auto pos = text.find(from);
-  REQUIRE(pos != std::string::npos);
-  text.replace(pos, from.size(), to);
-  test::TempDir dir;
-  const auto file = dir.path / "bad.toml";
-  test::write_file(file, text);
-  try {
-    (void)load_servo_config(file);
-  } catch (const ConfigError& e) {
-    CHECK(e.file() == file.string());
-    return e;
-  }
-  FAIL("no ConfigError for: " << to);
-  throw;  // unreachable
+  return test::load_modified_config("servo/default.toml", from, to, [](const auto& f) { return load_servo_config(f); });
 }
 
 int line_in_default(const std::string& needle) { return test::line_of(default_text(), needle); }
