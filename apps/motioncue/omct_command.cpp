@@ -16,10 +16,10 @@ namespace fs = std::filesystem;
 namespace {
 
 struct OmctArgs {
-  std::string config, out;
+  EngineOptions engine;
+  std::string out;
   bool short_run = false;
   std::vector<std::string> tests;
-  std::string plant, integrator, load_model;
   double input_delay_ms = 0.0;
   bool no_gravity_tilt = false;
   int jobs = 0;
@@ -30,14 +30,7 @@ struct OmctArgs {
 };
 
 int run(const OmctArgs& a) {
-  EngineConfig c = load_engine_config(engine_config_path(a.config));
-  if (a.plant == "on") c.plant_enabled = true;
-  if (a.plant == "off") c.plant_enabled = false;
-  if (a.integrator == "cvode") c.servo.plant.integrator = PlantIntegrator::Cvode;
-  if (a.integrator == "rk4") c.servo.plant.integrator = PlantIntegrator::Rk4;
-  if (a.integrator == "trapezoidal") c.servo.plant.integrator = PlantIntegrator::Trapezoidal;
-  if (a.load_model == "reference") c.servo.plant.load_model = LoadModel::Reference;
-  if (a.load_model == "coupled") c.servo.plant.load_model = LoadModel::Coupled;
+  EngineConfig c = load_engine_config(a.engine);
   OmctOptions o = a.short_run ? OmctOptions::short_run() : OmctOptions::full_run();
   if (std::isfinite(a.settle_s)) o.settle = a.settle_s;
   if (std::isfinite(a.min_block_s)) o.min_block = a.min_block_s;
@@ -111,14 +104,10 @@ int run(const OmctArgs& a) {
 void add_omct_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<OmctArgs>();
   auto* r = app.add_subcommand("omct", "Objective Motion Cueing Test: frequency response of the cueing chain at the driver's head");
-  r->add_option("--config", a->config, "Engine configuration (default: the shipped motioncue.toml)");
+  add_engine_options(*r, a->engine);
   r->add_option("--out", a->out, "Report folder")->required();
   r->add_flag("--short", a->short_run, "Shortened run (fewer cycles per frequency), as CI runs it");
   r->add_option("--tests", a->tests, "Tests to run, comma-separated (default: all ten)")->delimiter(',');
-  r->add_option("--plant", a->plant, "Override the configuration: hydraulic plant on or off")->check(CLI::IsMember({"on", "off"}));
-  r->add_option("--integrator", a->integrator, "Override the plant integrator")
-      ->check(CLI::IsMember({"cvode", "rk4", "trapezoidal"}));
-  r->add_option("--load-model", a->load_model, "Override the plant's load model")->check(CLI::IsMember({"reference", "coupled"}));
   r->add_option("--input-delay-ms", a->input_delay_ms, "Pure transport delay of the vehicle input (ms, whole ticks)")
       ->check(CLI::Range(0.0, 10000.0));
   r->add_flag("--no-gravity-tilt", a->no_gravity_tilt, "Rotational tests without gravity's component (pure rotation)");

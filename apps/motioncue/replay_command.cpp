@@ -16,21 +16,15 @@
 namespace motioncue::app {
 namespace fs = std::filesystem;
 
-std::string engine_config_path(const std::string& given) {
-  return given.empty() ? default_engine_config_path().string() : given;
-}
-
 namespace {
 
 struct ReplayArgs {
-  std::string config;
+  EngineOptions engine;
   std::vector<std::string> scenarios, inputs, lcm_logs;
   std::string out;
   int decimate = 1;
   bool no_figures = false;
   bool quiet = false;
-  std::string plant;       // "", "on", "off"
-  std::string integrator;  // "", "cvode", "rk4", "trapezoidal"
   int jobs = 0;
 };
 
@@ -62,7 +56,7 @@ void print_summary(const report::ReplaySummary& s, const fs::path& dir) {
 
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
-  const DaemonParams dp = load_daemon_params(engine_config_path(a.config), c);
+  const DaemonParams dp = load_daemon_params(engine_config_path(a.engine.config), c);
   const LcmLog log = read_lcm_log(file, dp);
   report::ReplayOptions opt;
   opt.out_dir = a.out;
@@ -86,12 +80,7 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
 }
 
 int run(const ReplayArgs& a) {
-  EngineConfig c = load_engine_config(engine_config_path(a.config));
-  if (a.plant == "on") c.plant_enabled = true;
-  if (a.plant == "off") c.plant_enabled = false;
-  if (a.integrator == "cvode") c.servo.plant.integrator = PlantIntegrator::Cvode;
-  if (a.integrator == "rk4") c.servo.plant.integrator = PlantIntegrator::Rk4;
-  if (a.integrator == "trapezoidal") c.servo.plant.integrator = PlantIntegrator::Trapezoidal;
+  EngineConfig c = load_engine_config(a.engine);
   // An LCM log replays the daemon itself (its motion-base states and cue gains included).
   if (!a.lcm_logs.empty()) {
     if (!a.scenarios.empty() || !a.inputs.empty() || a.lcm_logs.size() > 1)
@@ -152,7 +141,7 @@ int run(const ReplayArgs& a) {
 void add_replay_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<ReplayArgs>();
   auto* r = app.add_subcommand("replay", "Run the engine offline on scripted or recorded drives and write a report");
-  r->add_option("--config", a->config, "Engine configuration (default: the shipped motioncue.toml)");
+  add_engine_options(*r, a->engine);
   r->add_option("--scenario", a->scenarios, "Scenario TOML driving the built-in half-car (repeatable)");
   r->add_option("--input", a->inputs, "Recorded drive, CSV of vehicle states (repeatable)");
   r->add_option("--lcm-log", a->lcm_logs,
@@ -161,9 +150,6 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   r->add_option("--decimate", a->decimate, "Write every n-th tick to timeseries.csv")->check(CLI::Range(1, 1000000));
   r->add_flag("--no-figures", a->no_figures, "Do not draw the PNG figures");
   r->add_flag("--quiet", a->quiet, "No progress bar and no summary on stdout");
-  r->add_option("--plant", a->plant, "Override the configuration: hydraulic plant on or off")->check(CLI::IsMember({"on", "off"}));
-  r->add_option("--integrator", a->integrator, "Override the plant integrator")
-      ->check(CLI::IsMember({"cvode", "rk4", "trapezoidal"}));
   r->add_option("--jobs", a->jobs, "Parallel engines (default: one per core)")->check(CLI::Range(1, 256));
   r->callback([a, &exit_code] { exit_code = run(*a); });
 }

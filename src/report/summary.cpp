@@ -12,7 +12,9 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   j.key("name").value(s.name);
   j.key("input").value(input.source);
   j.key("config").value(config.file.string());
-  j.key("plant").value(s.plant_enabled ? (std::string("on (") + to_string(config.servo.plant.integrator) + ")") : std::string("off"));
+  j.key("plant").value(s.plant_enabled ? (std::string("on (") + to_string(config.servo.plant.integrator) + ", " +
+                                            to_string(config.servo.plant.load_model) + " load)")
+                                         : std::string("off"));
   j.key("duration_s").value(s.duration_s);
   j.key("ticks").value(s.ticks);
   j.key("tick_s").value(config.dt);

@@ -79,6 +79,26 @@ TEST_CASE("replay: thesis Case 1 with the hydraulic plant writes a full report",
     CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
 }
 
+TEST_CASE("replay: the plant overrides reach the engine and the summary names them", "[replay]") {
+  test::TempDir dir;
+  const auto out = [&](const char* n) { return " --no-figures --quiet --out '" + (dir.path / n).string() + "'"; };
+  Run r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --integrator rk4 --load-model coupled" +
+                            out("a"),
+                        dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(test::read_file(dir.path / "a" / "summary.json"), Catch::Contains("\"plant\": \"on (rk4, coupled load)\""));
+  r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --plant off" + out("b"), dir.path);
+  REQUIRE(r.status == 0);
+  const std::string js = test::read_file(dir.path / "b" / "summary.json");
+  CHECK_THAT(js, Catch::Contains("\"plant\": \"off\""));
+  CHECK(json_number(js, "max_leg_length_error_m") == 0.0);  // the "actual" motion is the command
+  r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --load-model stiff" + out("c"), dir.path);
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Catch::Contains("--load-model") && Catch::Contains("stiff"));
+  CHECK(!fs::exists(dir.path / "c" / "summary.json"));
+}
+
 TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay]") {
   test::TempDir dir;
   for (const char* o : {"a", "b"})
