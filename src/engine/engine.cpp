@@ -10,7 +10,7 @@ namespace motioncue {
 namespace {
 std::unique_ptr<HydraulicPlant> make_plant(const EngineConfig& c) {
   if (!c.plant_enabled) return nullptr;
-  return std::make_unique<HydraulicPlant>(c.hydraulics, c.servo.plant);
+  return std::make_unique<HydraulicPlant>(c.plant_hydraulics(), c.servo.plant);
 }
 
 void raise(EngineStatus& s, EngineCode c, std::uint32_t flag) {
@@ -26,7 +26,7 @@ Engine::Engine(const EngineConfig& config)
       guard_(config.platform.limits, config.guard, config.dt),
       servo_(config.servo.servo, config.hydraulics),
       plant_(make_plant(config)),
-      capacity_(config.hydraulics),
+      capacity_(config.plant_hydraulics()),
       fk_command_(model_),
       fk_actual_(model_),
       vestibular_vehicle_(config.dt),
@@ -71,7 +71,7 @@ void Engine::reset_at(const LegVector& lengths) noexcept {
   inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_);
   out_.force = id_result_.force;
   if (plant_) {
-    plant_->reset(L0, reference_actuator_load(out_.force, out_.legs_command, config_.hydraulics));
+    plant_->reset(L0, reference_actuator_load(out_.force, out_.legs_command, config_.plant_hydraulics()));
     out_.plant = plant_->state();
     servo_.reset(L0, plant_->leg_length());
   }
@@ -214,10 +214,10 @@ void Engine::finish_tick() noexcept {
     // Servo on the measured lengths, then one plant period with the currents held.
     out_.valve_current = servo_.update(servo_reference, plant_->leg_length(), out_.force, supply_pressure_, dt);
     const LegVector velocity_before = plant_->leg_velocity();
-    LegVector load = reference_actuator_load(out_.force, out_.legs_command, config_.hydraulics);
+    LegVector load = reference_actuator_load(out_.force, out_.legs_command, config_.plant_hydraulics());
     PlantStatus ps;
     if (config_.servo.plant.load_model == LoadModel::Coupled) {
-      coupled_actuator_load(model_, out_.actual.pose, plant_->leg_velocity(), config_.hydraulics, coupled_data_,
+      coupled_actuator_load(model_, out_.actual.pose, plant_->leg_velocity(), config_.plant_hydraulics(), coupled_data_,
                             coupled_load_);
       ps = plant_->step(out_.valve_current, coupled_load_, supply_pressure_, dt);
     } else {

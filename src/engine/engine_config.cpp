@@ -16,7 +16,7 @@ EngineConfig load_engine_config(const fs::path& file) {
   using io::Range;
   io::TomlFile f(file);
   f.root({});
-  f.allow_tables({"files", "engine", "guard", "daemon"});  // [daemon]: load_daemon_params()
+  f.allow_tables({"files", "engine", "guard", "twin", "daemon"});  // [daemon]: load_daemon_params()
   EngineConfig c;
   c.file = file;
   const fs::path dir = f.directory();
@@ -52,6 +52,26 @@ EngineConfig load_engine_config(const fs::path& file) {
   }
   c.platform = load_platform_params(c.platform_file);
   c.hydraulics = load_hydraulic_params(c.platform_file);
+  {
+    // [twin]: the simulated actuators differ from the servo's model by these factors.
+    auto s = f.section("twin", {"valve_flow_factor", "bulk_modulus_factor", "leakage_factor", "moving_mass_factor",
+                                "viscous_damping_factor"},
+                       false);
+    HydraulicParams t = c.hydraulics;
+    bool any = false;
+    const auto scale = [&](const char* key, double& v) {
+      if (const auto k = s.optional_number(key, Range::open_closed(0.0, 10.0))) {
+        v *= *k;
+        any = true;
+      }
+    };
+    scale("valve_flow_factor", t.valve_rated_flow);
+    scale("bulk_modulus_factor", t.bulk_modulus);
+    scale("leakage_factor", t.leakage);
+    scale("moving_mass_factor", t.moving_mass);
+    scale("viscous_damping_factor", t.viscous_damping);
+    if (any) c.twin_hydraulics = t;
+  }
   c.servo = load_servo_config(c.servo_file);
   c.washout = load_washout_params(c.cueing_file);
   c.vehicle = load_vehicle_params(c.vehicle_file);

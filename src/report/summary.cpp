@@ -13,7 +13,8 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   j.key("input").value(input.source);
   j.key("config").value(config.file.string());
   j.key("plant").value(s.plant_enabled ? (std::string("on (") + to_string(config.servo.plant.integrator) + ", " +
-                                            to_string(config.servo.plant.load_model) + " load)")
+                                            to_string(config.servo.plant.load_model) + " load" +
+                                            (config.twin_hydraulics ? ", twin differs from the servo's model ([twin])" : "") + ")")
                                          : std::string("off"));
   j.key("duration_s").value(s.duration_s);
   j.key("ticks").value(s.ticks);

@@ -199,3 +199,97 @@ TEST_CASE("engine config: a missing file is named with its key and line", "[engi
     CHECK_THAT(err.what(), Catch::Contains("nope.toml"));
   }
 }
+
+namespace {
+// The shipped engine file with absolute paths to the shipped files (so a copy in a temp
+// folder loads) and `extra` appended.
+std::string shipped_text_with(const std::string& extra) {
+  std::string text = test::read_file(test::config_dir() / "motioncue.toml");
+  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml",
+                        "servo/default.toml"}) {
+    const auto pos = text.find(std::string("\"") + f + "\"");
+    REQUIRE(pos != std::string::npos);
+    text.replace(pos, std::strlen(f) + 2, "\"" + (test::config_dir() / f).string() + "\"");
+  }
+  return text + "\n" + extra;
+}
+}  // namespace
+
+TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad factor is named", "[engine][config]") {
+  test::TempDir dir;
+  test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nvalve_flow_factor = 0.9\nbulk_modulus_factor = 0.7\n"
+                                                          "leakage_factor = 1.5\nmoving_mass_factor = 1.2\n"
+                                                          "viscous_damping_factor = 2.0\n"));
+  const EngineConfig c = load_engine_config(dir.path / "a.toml");
+  const EngineConfig s = shipped();
+  CHECK(!s.twin_hydraulics);
+  REQUIRE(c.twin_hydraulics);
+  const HydraulicParams& t = c.plant_hydraulics();
+  CHECK(t.valve_rated_flow == Approx(0.9 * s.hydraulics.valve_rated_flow));
+  CHECK(t.bulk_modulus == Approx(0.7 * s.hydraulics.bulk_modulus));
+  CHECK(t.leakage == Approx(1.5 * s.hydraulics.leakage));
+  CHECK(t.moving_mass == Approx(1.2 * s.hydraulics.moving_mass));
+  CHECK(t.viscous_damping == Approx(2.0 * s.hydraulics.viscous_damping));
+  CHECK(t.piston_area == s.hydraulics.piston_area);
+  CHECK(c.hydraulics.valve_rated_flow == s.hydraulics.valve_rated_flow);  // the servo's model is untouched
+
+  const std::string bad = shipped_text_with("[twin]\nleakage_factor = 0.0\n");
+  test::write_file(dir.path / "b.toml", bad);
+  try {
+    (void)load_engine_config(dir.path / "b.toml");
+    FAIL("no error");
+  } catch (const ConfigError& err) {
+    CHECK(err.line() == test::line_of(bad, "leakage_factor"));
+    CHECK_THAT(err.what(), Catch::Contains("leakage_factor") && Catch::Contains("b.toml"));
+  }
+  test::write_file(dir.path / "c.toml", shipped_text_with("[twin]\nvalve_gain_factor = 0.9\n"));
+  CHECK_THROWS_WITH(load_engine_config(dir.path / "c.toml"), Catch::Contains("valve_gain_factor"));
+}
+
+TEST_CASE("engine: a [twin] of factors 1 runs exactly as no [twin]", "[engine][config]") {
+  test::TempDir dir;
+  test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nvalve_flow_factor = 1.0\n"));
+  const EngineConfig c = load_engine_config(dir.path / "a.toml");
+  REQUIRE(c.twin_hydraulics);
+  Engine a(c), b(shipped());
+  const auto tc = test::thesis_case(1);
+  HalfCar car(c.vehicle.half_car, c.dt);
+  car.reset(tc.initial_speed);
+  for (int i = 1; i <= 3000; ++i) {
+    const VehicleState v = car.step(tc.a_x.value(i * c.dt), tc.yaw_rate.value(i * c.dt));
+    a.step(v);
+    b.step(v);
+  }
+  CHECK(a.output().plant.length == b.output().plant.length);
+  CHECK(a.output().plant.pressure == b.output().plant.pressure);
+}
+
+TEST_CASE("engine: tracking on the thesis cases when the twin's actuators differ from the servo's model",
+          "[engine][thesis][servo]") {
+  // The feedforward inverts the servo's model; here the simulated actuators have a 10 %
+  // weaker valve, 30 % softer oil, 50 % more leakage, 20 % more moving mass and twice the
+  // damping. The 0.2 mm goal on the washout's real Case 1/2, and the feedforward still worth
+  // a factor 5 over PID alone (which, with the weaker valve's lower loop gain, reaches
+  // 1.34 / 1.62 mm: at the thesis's figures, not below them).
+  test::TempDir dir;
+  test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nvalve_flow_factor = 0.9\nbulk_modulus_factor = 0.7\n"
+                                                          "leakage_factor = 1.5\nmoving_mass_factor = 1.2\n"
+                                                          "viscous_damping_factor = 2.0\n"));
+  const EngineConfig ff = load_engine_config(dir.path / "a.toml");
+  EngineConfig pid = ff;
+  pid.servo.servo.velocity_feedforward = false;
+  pid.servo.servo.force_feedforward = false;
+  for (int which : {1, 2}) {
+    const CaseRun a = run_case(pid, which);
+    const CaseRun b = run_case(ff, which);
+    INFO("case " << which << ", mismatched twin: leg error PID alone " << a.max_leg_error * 1e3
+                 << " mm, with feedforward " << b.max_leg_error * 1e3 << " mm; position error with feedforward "
+                 << b.max_pos_error * 1e3 << " mm, angle " << b.max_angle_error * 180 / M_PI << " deg");
+    CHECK(a.errors == 0);
+    CHECK(b.errors == 0);
+    CHECK(b.max_leg_error < 0.2e-3);
+    CHECK(b.max_leg_error < 0.2 * a.max_leg_error);
+    CHECK(b.max_leg_error > 1e-6);  // the mismatch is felt: not the nominal model's 0.5 µm
+    CHECK(b.max_pos_error < 1.5e-3);
+  }
+}

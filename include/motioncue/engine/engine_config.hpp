@@ -5,6 +5,7 @@
 /// engine's own options. Configuration time only: throws ConfigError.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "motioncue/cueing/washout_params.hpp"
@@ -20,7 +21,11 @@ struct EngineConfig {
   std::filesystem::path file;            ///< the engine TOML this came from (empty if built in code)
   std::filesystem::path platform_file, cueing_file, vehicle_file, servo_file;
   PlatformParams platform;
-  HydraulicParams hydraulics;
+  HydraulicParams hydraulics;            ///< the actuators as the servo's model knows them
+  /// The digital twin's actuators when they differ from `hydraulics` (the `[twin]` table:
+  /// "what if the real valve is 10 % weaker?"); empty: the twin is the model. The servo's
+  /// feedforward keeps using `hydraulics`.
+  std::optional<HydraulicParams> twin_hydraulics;
   ServoConfig servo;                     ///< PID, feedforward and the plant's numerical settings
   WashoutParams washout;
   VehicleParams vehicle;
@@ -29,6 +34,9 @@ struct EngineConfig {
   /// true: the hydraulic plant runs (a digital twin: actual lengths from the plant);
   /// false: commanded lengths and feedforward forces only (a real motion base).
   bool plant_enabled = true;
+
+  /// The hydraulic parameters the plant integrates.
+  const HydraulicParams& plant_hydraulics() const noexcept { return twin_hydraulics ? *twin_hydraulics : hydraulics; }
 };
 
 /// Reads the engine TOML and every file it names (relative paths resolve against the
