@@ -45,6 +45,26 @@ CaseRun run_case(const EngineConfig& c, int which) {
   }
   return r;
 }
+// Runs two engines in lock step over 3 s of thesis Case `which`; returns the first tick at
+// which their leg lengths, load pressures, forces or actual attitudes differ in any bit (0: none).
+int first_difference(const EngineConfig& ca, const EngineConfig& cb, int which) {
+  Engine a(ca), b(cb);
+  const auto tc = test::thesis_case(which);
+  HalfCar car(ca.vehicle.half_car, ca.dt);
+  car.reset(tc.initial_speed);
+  const auto same = [](const auto& x, const auto& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0; };
+  for (int i = 1; i <= 3000; ++i) {
+    const VehicleState v = car.step(tc.a_x.value(i * ca.dt), tc.yaw_rate.value(i * ca.dt));
+    a.step(v);
+    b.step(v);
+    const auto& oa = a.output();
+    const auto& ob = b.output();
+    if (!same(oa.plant.length, ob.plant.length) || !same(oa.plant.pressure, ob.plant.pressure) ||
+        !same(oa.force, ob.force) || !same(oa.actual.pose.R_BP, ob.actual.pose.R_BP))
+      return i;
+  }
+  return 0;
+}
 }  // namespace
 
 TEST_CASE("engine: thesis Case 1 and Case 2 end to end with the hydraulic plant", "[engine][thesis]") {
@@ -134,20 +154,7 @@ TEST_CASE("engine: violent random vehicle input never commands beyond the limits
 
 TEST_CASE("engine: deterministic to the bit", "[engine]") {
   const EngineConfig c = shipped();
-  Engine a(c), b(c);
-  const auto tc = test::thesis_case(2);
-  HalfCar car(c.vehicle.half_car, c.dt);
-  car.reset(tc.initial_speed);
-  for (int i = 1; i <= 3000; ++i) {
-    const VehicleState v = car.step(tc.a_x.value(i * c.dt), tc.yaw_rate.value(i * c.dt));
-    a.step(v);
-    b.step(v);
-    const auto& oa = a.output();
-    const auto& ob = b.output();
-    REQUIRE(std::memcmp(oa.plant.length.data(), ob.plant.length.data(), sizeof(double) * 6) == 0);
-    REQUIRE(std::memcmp(oa.force.data(), ob.force.data(), sizeof(double) * 6) == 0);
-    REQUIRE(std::memcmp(oa.actual.pose.R_BP.data(), ob.actual.pose.R_BP.data(), sizeof(double) * 9) == 0);
-  }
+  CHECK(first_difference(c, c, 2) == 0);
 }
 
 TEST_CASE("engine: a bad sample is named and never reaches the legs", "[engine]") {
@@ -251,17 +258,9 @@ TEST_CASE("engine: a [twin] of factors 1 runs exactly as no [twin]", "[engine][c
   test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nvalve_flow_factor = 1.0\n"));
   const EngineConfig c = load_engine_config(dir.path / "a.toml");
   REQUIRE(c.twin_hydraulics);
-  Engine a(c), b(shipped());
-  const auto tc = test::thesis_case(1);
-  HalfCar car(c.vehicle.half_car, c.dt);
-  car.reset(tc.initial_speed);
-  for (int i = 1; i <= 3000; ++i) {
-    const VehicleState v = car.step(tc.a_x.value(i * c.dt), tc.yaw_rate.value(i * c.dt));
-    a.step(v);
-    b.step(v);
-  }
-  CHECK(a.output().plant.length == b.output().plant.length);
-  CHECK(a.output().plant.pressure == b.output().plant.pressure);
+  CHECK(first_difference(c, shipped(), 1) == 0);
+  test::write_file(dir.path / "b.toml", shipped_text_with("[twin]\nvalve_flow_factor = 0.99\n"));
+  CHECK(first_difference(load_engine_config(dir.path / "b.toml"), shipped(), 1) > 0);  // and 1 % is seen
 }
 
 TEST_CASE("engine: tracking on the thesis cases when the twin's actuators differ from the servo's model",
