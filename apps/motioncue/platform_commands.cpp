@@ -12,6 +12,7 @@
 #include "motioncue/dynamics/inverse_dynamics.hpp"
 #include "motioncue/io/config_paths.hpp"
 #include "motioncue/io/csv_table.hpp"
+#include "motioncue/io/hydraulic_config.hpp"
 #include "motioncue/io/platform_config.hpp"
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "motioncue/kinematics/workspace.hpp"
@@ -31,6 +32,13 @@ constexpr const char* kTwistCols[6] = {"xdot_mps", "ydot_mps", "zdot_mps", "wx_r
 constexpr const char* kAccCols[6] = {"xddot_mps2", "yddot_mps2", "zddot_mps2",
                                      "wxdot_radps2", "wydot_radps2", "wzdot_radps2"};
 
+// The platform of a platform file, after validating the whole file (its [hydraulics] too,
+// when present: a bad value anywhere in it is refused, even by a command that does not use it).
+PlatformModel load_checked_platform(const std::string& file) {
+  (void)load_hydraulic_params_if_present(file);
+  return load_platform(file);
+}
+
 std::string leg_col(int i, const char* what) { return "leg" + std::to_string(i + 1) + "_" + what; }
 
 CsvTable read_stdin() { return CsvTable::read(std::cin, "stdin"); }
@@ -41,6 +49,22 @@ Vector6 row6(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) {
   return v;
 }
 
+// A pose row: translations within ±10 m and angles within ±2π, else the row is refused
+// (a pose far outside any platform's reach has no meaningful legs, forces or numbers).
+Vector6 pose_row(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) {
+  const Vector6 q = row6(t, r, c);
+  for (int k = 0; k < 6; ++k) {
+    const double lim = k < 3 ? 10.0 : 2 * M_PI;
+    if (!(std::abs(q(k)) <= lim)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "row %zu: %s is %g; must be within ±%g %s", r + 1, kPoseCols[k], q(k), lim,
+                    k < 3 ? "m" : "rad");
+      throw ConfigError("stdin", t.line_of(r), kPoseCols[k], b);
+    }
+  }
+  return q;
+}
+
 std::array<int, 6> cols(const CsvTable& t, const char* const names[6]) {
   std::array<int, 6> c{};
   for (int k = 0; k < 6; ++k) c[std::size_t(k)] = t.require(names[k]);
@@ -48,7 +72,7 @@ std::array<int, 6> cols(const CsvTable& t, const char* const names[6]) {
 }
 
 void ik(const std::string& platform) {
-  const PlatformModel model = load_platform(platform);
+  const PlatformModel model = load_checked_platform(platform);
   const CsvTable t = read_stdin();
   const auto pc = cols(t, kPoseCols);
   std::ostringstream out;  // written only when every row parsed: no half output
@@ -57,7 +81,7 @@ void ik(const std::string& platform) {
   const double scale = characteristic_length(model);
   char buf[64];
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    const PlatformPose pose = PlatformPose::from_xyzrpy(row6(t, r, pc));
+    const PlatformPose pose = PlatformPose::from_xyzrpy(pose_row(t, r, pc));
     LegGeometry geo;
     leg_geometry(model, pose, geo);
     const WorkspaceCheck w = check_workspace(model, pose);
@@ -75,69 +99,80 @@ void ik(const std::string& platform) {
 }
 
 int fk(const std::string& platform) {
-  const PlatformModel model = load_platform(platform);
+  const PlatformModel model = load_checked_platform(platform);
   const CsvTable t = read_stdin();
   std::array<int, 6> lc{};
   for (int i = 0; i < 6; ++i) lc[std::size_t(i)] = t.require(leg_col(i, "length_m"));
   std::ostringstream out;
-  out << "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,status,iterations,residual_m\n";
-  ForwardKinematicsTracker::Settings s;
-  s.fk.max_iterations = 50;
-  // Rows of a CSV are not a sampled trajectory: allow any distance between them.
-  s.max_jump_translation = s.max_jump_rotation = 1e9;
-  ForwardKinematicsTracker tracker(model, s);
-  tracker.reset();
-  int failed = 0;
+  out << "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,status,iterations,residual_m,in_workspace,stroke_margin_m,limiting\n";
+  FkSettings s;
+  s.max_iterations = 50;
+  int failed = 0, outside = 0;
   char buf[256];
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const LegVector L = row6(t, r, lc);
+    // Rows of a CSV are not a trajectory: each is solved on its own from the neutral pose
+    // (a warm start from an unrelated row can land on another assembly branch and converge
+    // there, silently wrong). The workspace check of the result flags a pose the platform
+    // cannot be in (legs beyond the stroke, joints beyond their cones, a mirrored branch).
     PlatformPose pose;
-    FkResult res = tracker.solve(L, pose);
-    if (res.status == FkStatus::NotConverged) {  // rows may jump: retry from neutral
-      res = forward_kinematics(model, L, PlatformPose{}, pose, s.fk);
-      if (res.ok()) tracker.reset(pose);
-    }
+    const FkResult res = forward_kinematics(model, L, PlatformPose{}, pose, s);
     if (res.status == FkStatus::Converged || res.status == FkStatus::NearSingular) {
       const Vector6 q = pose.xyzrpy();
-      std::snprintf(buf, sizeof buf, "%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,", q(0), q(1), q(2), q(3), q(4), q(5));
-      out << buf;
+      const WorkspaceCheck w = check_workspace(model, pose);
+      std::snprintf(buf, sizeof buf, "%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%s,%d,%.3g,%d,%.9g,", q(0), q(1), q(2), q(3),
+                    q(4), q(5), to_string(res.status), res.iterations, res.residual, w.inside ? 1 : 0, w.stroke_margin);
+      out << buf << to_string(w.limiting) << "_leg" << w.leg << "\n";
+      if (!w.inside) ++outside;
     } else {
-      out << "nan,nan,nan,nan,nan,nan,";
+      std::snprintf(buf, sizeof buf, "nan,nan,nan,nan,nan,nan,%s,%d,%.3g,0,nan,none\n", to_string(res.status),
+                    res.iterations, res.residual);
+      out << buf;
       ++failed;
     }
-    std::snprintf(buf, sizeof buf, "%s,%d,%.3g\n", to_string(res.status), res.iterations, res.residual);
-    out << buf;
   }
   std::cout << out.str();
   if (failed)
     std::fprintf(stderr, "motioncue: warning: %d of %zu rows have no pose (status column says why)\n", failed,
                  t.rows());
+  if (outside)
+    std::fprintf(stderr, "motioncue: warning: %d of %zu rows give a pose outside the workspace (in_workspace = 0)\n",
+                 outside, t.rows());
   return 0;
 }
 
 void id(const std::string& platform) {
-  const PlatformModel model = load_platform(platform);
+  const PlatformModel model = load_checked_platform(platform);
   const CsvTable t = read_stdin();
   const auto pc = cols(t, kPoseCols), vc = cols(t, kTwistCols), ac = cols(t, kAccCols);
   std::ostringstream out;
-  for (int i = 0; i < 6; ++i) out << leg_col(i, "force_N") << (i < 5 ? "," : "\n");
+  for (int i = 0; i < 6; ++i) out << leg_col(i, "force_N") << ",";
+  out << "in_workspace,stroke_margin_m,limiting\n";
+  int outside = 0;
   InverseDynamicsData data;
   InverseDynamicsResult res;
   char buf[64];
   for (std::size_t r = 0; r < t.rows(); ++r) {
     PlatformMotion m;
-    m.pose = PlatformPose::from_xyzrpy(row6(t, r, pc));
+    m.pose = PlatformPose::from_xyzrpy(pose_row(t, r, pc));
     m.twist = row6(t, r, vc);
     m.acceleration = row6(t, r, ac);
     if (!inverse_dynamics(model, m, ExternalWrench{}, data, res))
       throw ConfigError("stdin", t.line_of(r), "", "row " + std::to_string(r + 1) +
                                                        ": the pose is singular; no finite leg forces exist");
     for (int i = 0; i < 6; ++i) {
-      std::snprintf(buf, sizeof buf, "%.10g%s", res.force[i], i < 5 ? "," : "\n");
+      std::snprintf(buf, sizeof buf, "%.10g,", res.force[i]);
       out << buf;
     }
+    const WorkspaceCheck w = check_workspace(model, m.pose);
+    std::snprintf(buf, sizeof buf, "%d,%.9g,", w.inside ? 1 : 0, w.stroke_margin);
+    out << buf << to_string(w.limiting) << "_leg" << w.leg << "\n";
+    if (!w.inside) ++outside;
   }
   std::cout << out.str();
+  if (outside)
+    std::fprintf(stderr, "motioncue: warning: %d of %zu poses are outside the workspace (in_workspace = 0)\n", outside,
+                 t.rows());
 }
 
 void write_csv(const fs::path& file, const std::string& header, const std::vector<std::array<double, 2>>& pts) {
@@ -152,7 +187,7 @@ void write_csv(const fs::path& file, const std::string& header, const std::vecto
 }
 
 void workspace(const std::string& platform, const std::string& out_dir) {
-  const PlatformModel model = load_platform(platform);
+  const PlatformModel model = load_checked_platform(platform);
   const auto& lim = model.limits();
   const auto ex = axis_excursions(model);
   const double L0 = model.neutral_lengths().mean();

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <random>
 #include <sstream>
 
 #include "motioncue/io/csv_table.hpp"
@@ -28,6 +29,7 @@ Run run(const std::string& args, const std::string& input, const std::filesystem
   const int st = ::pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+constexpr const char* kPose[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
 CsvTable table(const std::string& s) {
   std::istringstream in(s);
   return CsvTable::read(in, "output");
@@ -110,4 +112,59 @@ TEST_CASE("cli: platform workspace writes slices and figures", "[cli]") {
     REQUIRE(data.size() > 1000);
     CHECK(data.substr(1, 3) == "PNG");
   }
+}
+
+TEST_CASE("cli: platform ik | fk on 300 random poses across the whole workspace, every row alone", "[cli]") {
+  // Rows of a CSV are unrelated poses: each must come back right on its own, never a
+  // converged pose on another assembly branch.
+  test::TempDir dir;
+  std::mt19937_64 rng(20261213);
+  std::ostringstream poses;
+  poses << "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n";
+  poses.precision(17);
+  std::vector<Vector6> q;
+  for (int k = 0; k < 300; ++k) {
+    q.push_back(test::random_workspace_pose(test::default_platform(), rng).xyzrpy());
+    for (int i = 0; i < 6; ++i) poses << q.back()(i) << (i < 5 ? "," : "\n");
+  }
+  const Run ik = run("platform ik", poses.str(), dir.path);
+  REQUIRE(ik.status == 0);
+  const Run fk = run("platform fk", ik.out, dir.path);
+  REQUIRE(fk.status == 0);
+  const auto f = table(fk.out);
+  REQUIRE(f.rows() == 300);
+  int wrong = 0;
+  for (std::size_t r = 0; r < 300; ++r) {
+    double e = 0.0;
+    for (int i = 0; i < 6; ++i) e = std::max(e, std::abs(f.number(r, f.require(kPose[i])) - q[r](i)));
+    INFO("row " << r + 1 << ": " << f.cell(r, f.require("status")) << ", max error " << e);
+    CHECK(f.cell(r, f.require("status")) == "converged");
+    CHECK(f.number(r, f.require("in_workspace")) == 1.0);
+    if (!(e < 1e-9)) ++wrong;
+  }
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("cli: fk and id flag poses outside the workspace; ik refuses an absurd pose", "[cli]") {
+  test::TempDir dir;
+  // All legs at 1.0 m, below the 1.30 m minimum: a pose exists, but not on this platform.
+  const Run fk = run("platform fk", "leg1_length_m,leg2_length_m,leg3_length_m,leg4_length_m,leg5_length_m,leg6_length_m\n"
+                     "1,1,1,1,1,1\n", dir.path);
+  REQUIRE(fk.status == 0);
+  const auto f = table(fk.out);
+  CHECK(f.number(0, f.require("in_workspace")) == 0.0);
+  CHECK_THAT(std::string(f.cell(0, f.require("limiting"))), Catch::StartsWith("leg_length_min"));
+  CHECK_THAT(test::read_file(dir.path / "err.txt"), Catch::Contains("outside the workspace"));
+  const std::string id_in =
+      "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,xdot_mps,ydot_mps,zdot_mps,wx_radps,wy_radps,wz_radps,"
+      "xddot_mps2,yddot_mps2,zddot_mps2,wxdot_radps2,wydot_radps2,wzdot_radps2\n"
+      "0,0,0.5,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  const Run id = run("platform id", id_in, dir.path);
+  REQUIRE(id.status == 0);
+  CHECK(table(id.out).number(0, table(id.out).require("in_workspace")) == 0.0);
+  const Run ik = run("platform ik", "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n0,0,0,0,0,0\n0,0,1e308,0,0,0\n", dir.path);
+  CHECK(ik.status == 2);
+  CHECK(ik.out.empty());
+  CHECK_THAT(test::read_file(dir.path / "err.txt"),
+             Catch::Contains("row 2") && Catch::Contains("z_m") && Catch::Contains("1e+308") && Catch::Contains("10 m"));
 }

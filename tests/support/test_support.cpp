@@ -31,7 +31,10 @@ PlatformPose random_workspace_pose(const PlatformModel& model, std::mt19937_64& 
   const double d = M_PI / 180.0;
   for (;;) {
     Vector6 q;
-    q << 0.35 * u(rng), 0.35 * u(rng), 0.22 * u(rng), 15 * d * u(rng), 15 * d * u(rng), 20 * d * u(rng);
+    // A box beyond the default platform's axis excursions (x ±0.45, y ±0.41, z −0.31/+0.29 m,
+    // roll ±19.8°, pitch −20.1/+21.8°, yaw ±27.8°), so the samples reach every edge of the
+    // workspace; rejection keeps the ones inside.
+    q << 0.5 * u(rng), 0.45 * u(rng), 0.35 * u(rng), 25 * d * u(rng), 25 * d * u(rng), 32 * d * u(rng);
     const PlatformPose p = PlatformPose::from_xyzrpy(q);
     if (in_workspace(model, p)) return p;
   }

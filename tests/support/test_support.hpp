@@ -19,7 +19,7 @@ std::filesystem::path config_dir();
 /// config/platforms/default.toml, loaded once.
 const PlatformModel& default_platform();
 
-/// A uniformly random pose within ±(0.35 m, 0.35 m, 0.22 m, 15°, 15°, 20°) that lies in
+/// A uniformly random pose within ±(0.5 m, 0.45 m, 0.35 m, 25°, 25°, 32°) that lies in
 /// the workspace (rejection sampling).
 PlatformPose random_workspace_pose(const PlatformModel& model, std::mt19937_64& rng);
 
