@@ -240,9 +240,12 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
     const std::string s(pre);
     if (!(std::isfinite(lp.mass) && lp.mass > 0.0))
       return ParamError{"legs." + s + "_mass_kg", "is " + fmt(lp.mass) + "; must be > 0"};
-    if (!(std::isfinite(lp.cg_distance) && lp.cg_distance >= 0.0))
+    // The part's centre of gravity lies on the leg between its joints, whose distance is at
+    // least the shortest leg length.
+    if (!(std::isfinite(lp.cg_distance) && lp.cg_distance >= 0.0 && lp.cg_distance <= p.limits.leg_length_min))
       return ParamError{"legs." + s + (s == "lower" ? "_cg_from_base_joint_m" : "_cg_from_platform_joint_m"),
-                        "is " + fmt(lp.cg_distance) + "; must be >= 0"};
+                        "is " + fmt(lp.cg_distance) + " m; must be in [0, leg_length_min_m = " +
+                            fmt(p.limits.leg_length_min) + " m] (on the leg, between its joints)"};
     const Vector3& t = lp.inertia_tta;
     if (!t.allFinite() || t.minCoeff() <= 0.0)
       return ParamError{"legs." + s + "_inertia_kgm2",
@@ -265,8 +268,9 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
     return ParamError{"friction.prismatic_joint_Ns_per_m", "is " + fmt(f.prismatic) + "; must be >= 0"};
   if (!(f.spherical >= 0.0 && std::isfinite(f.spherical)))
     return ParamError{"friction.spherical_joint_Nms_per_rad", "is " + fmt(f.spherical) + "; must be >= 0"};
-  if (!(std::isfinite(p.gravity) && p.gravity >= 0.0 && p.gravity < 100.0))
-    return ParamError{"environment.gravity_mps2", "is " + fmt(p.gravity) + "; must be in [0, 100)"};
+  if (!(std::isfinite(p.gravity) && p.gravity >= 9.7 && p.gravity <= 9.9))
+    return ParamError{"environment.gravity_mps2",
+                      "is " + fmt(p.gravity) + "; must be in [9.7, 9.9] (the Earth's, 9.78 at the equator to 9.83 at the poles)"};
   if (p.k_B) {
     for (std::size_t i = 0; i < kLegs; ++i)
       if (!(*p.k_B)[i].allFinite() || (*p.k_B)[i].norm() < 1e-9)

@@ -129,8 +129,9 @@ std::optional<ParamError> WashoutParams::validate(const WashoutParams& p) {
     return ParamError{"input_limits.angular_acceleration_radps2", "is " + fmt(l.angular_acceleration) + "; must be > 0"};
   if (!p.p_PoH_P.allFinite() || p.p_PoH_P.norm() > 5.0)
     return ParamError{"reference.head_in_platform_m", "must be a finite point within 5 m of the {P} origin"};
-  if (!(p.gravity > 0.0 && p.gravity < 100.0))
-    return ParamError{"reference.gravity_mps2", "is " + fmt(p.gravity) + "; must be in (0, 100)"};
+  if (!(p.gravity >= 9.7 && p.gravity <= 9.9))
+    return ParamError{"reference.gravity_mps2",
+                      "is " + fmt(p.gravity) + "; must be in [9.7, 9.9] (the Earth's, 9.78 at the equator to 9.83 at the poles)"};
   return std::nullopt;
 }
 

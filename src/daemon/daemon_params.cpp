@@ -12,6 +12,19 @@ std::optional<ParamError> DaemonParams::validate(const DaemonParams& d, const En
                                {"vehicle_channel", &d.vehicle_channel}, {"actuator_channel", &d.actuator_channel},
                                {"status_channel", &d.status_channel}, {"command_channel", &d.command_channel}})
     if (v->empty()) return ParamError{std::string("daemon.") + key, "is empty"};
+  {
+    // Four channels, four message types: one name for two would feed the daemon its own
+    // output (or the vehicle's states to a subscriber of commands).
+    const std::pair<const char*, const std::string*> ch[4] = {{"vehicle_channel", &d.vehicle_channel},
+                                                              {"actuator_channel", &d.actuator_channel},
+                                                              {"status_channel", &d.status_channel},
+                                                              {"command_channel", &d.command_channel}};
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < i; ++j)
+        if (*ch[i].second == *ch[j].second)
+          return ParamError{std::string("daemon.") + ch[i].first,
+                            "is \"" + *ch[i].second + "\", the same as " + ch[j].first + "; the four channels must differ"};
+  }
   if (!(d.status_rate > 0.0 && d.status_rate <= 1.0 / e.dt))
     return ParamError{"daemon.status_rate_Hz", "is " + fmt(d.status_rate) + "; must be in (0, " + fmt(1.0 / e.dt) + "]"};
   // A ramp's peak velocity (1.875·ΔL/T) and acceleration (5.77·ΔL/T²) must be within the

@@ -75,6 +75,12 @@ EngineConfig load_engine_config(const fs::path& file) {
   c.servo = load_servo_config(c.servo_file);
   c.washout = load_washout_params(c.cueing_file);
   c.vehicle = load_vehicle_params(c.vehicle_file);
+  if (std::abs(c.washout.gravity - c.platform.gravity) > 1e-9) {
+    io::TomlFile cf(c.cueing_file);
+    cf.fail(cf.line_of("reference", "gravity_mps2"), "[reference] gravity_mps2",
+            "is " + detail::fmt(c.washout.gravity) + "; must equal the platform's [environment] gravity_mps2 = " +
+                detail::fmt(c.platform.gravity) + " (" + c.platform_file.string() + ")");
+  }
   if (auto e = GuardParams::validate(c.guard, c.platform.limits)) {
     const auto dot = e->key.find('.');
     f.fail(f.line_of(e->key.substr(0, dot), e->key.substr(dot + 1)), "[guard] " + e->key.substr(dot + 1), e->message);

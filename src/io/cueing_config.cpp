@@ -73,7 +73,7 @@ WashoutParams load_washout_params(const std::filesystem::path& file) {
         s.optional_choice("translational_frame", {"simulator_attitude", "reid_nahon"}).value_or("simulator_attitude");
     p.translational_frame =
         frame == "reid_nahon" ? TranslationalFrame::ReidNahon : TranslationalFrame::SimulatorAttitude;
-    p.gravity = s.optional_number("gravity_mps2", Range::positive()).value_or(9.81);
+    p.gravity = s.optional_number("gravity_mps2", Range::closed(9.7, 9.9)).value_or(9.81);
   }
   {
     auto s = f.section("input_limits", {"specific_force_mps2", "angular_rate_radps", "angular_acceleration_radps2"},

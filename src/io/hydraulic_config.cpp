@@ -46,7 +46,25 @@ HydraulicParams load_hydraulic_params(const std::filesystem::path& platform_file
   p.stroke_min = platform.limits.leg_length_min;
   p.stroke_max = platform.limits.leg_length_max;
   if (auto e = HydraulicParams::validate(p)) fail_param(f, *e);
+  // The piston and rods are part of the leg's upper part, whose inertia the inverse dynamics
+  // already carries; the plant takes M·L̈ of it back out (actuator_load.hpp). A larger M
+  // would give the platform a negative mass somewhere.
+  if (p.moving_mass > platform.upper.mass * (1.0 + 1e-12))
+    f.fail(f.line_of("hydraulics", "moving_mass_kg"), "[hydraulics] moving_mass_kg",
+           "is " + detail::fmt(p.moving_mass) + " kg; must be <= [legs] upper_mass_kg = " +
+               detail::fmt(platform.upper.mass) + " kg (the piston and rods are part of the upper leg)");
   return p;
+}
+
+std::optional<HydraulicParams> load_hydraulic_params_if_present(const std::filesystem::path& platform_file) {
+  bool present = false;
+  {
+    const io::TomlFile f(platform_file);
+    present = f.line_of("hydraulics", "") > 0;
+  }
+  if (present) return load_hydraulic_params(platform_file);
+  (void)load_platform_params(platform_file);
+  return std::nullopt;
 }
 
 }  // namespace motioncue

@@ -61,7 +61,7 @@ PlatformParams read(const io::TomlFile& f) {
   }
   {
     auto s = f.section("environment", {"gravity_mps2"}, /*required=*/false);
-    p.gravity = s.optional_number("gravity_mps2", {0.0, 100.0, false, true}).value_or(9.81);
+    p.gravity = s.optional_number("gravity_mps2", Range::closed(9.7, 9.9)).value_or(9.81);
   }
   return p;
 }

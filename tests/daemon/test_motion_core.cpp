@@ -141,3 +141,30 @@ TEST_CASE("motion core: deterministic to the bit for the same states, gains and 
     REQUIRE((a.engine().output().legs_command.length - b.engine().output().legs_command.length).norm() == 0.0);
   }
 }
+
+TEST_CASE("daemon params: each check names its key; the four channels must differ", "[daemon][config]") {
+  const EngineConfig ec = load_engine_config(test::config_dir() / "motioncue.toml");
+  const DaemonParams ok = load_daemon_params(test::config_dir() / "motioncue.toml", ec);
+  CHECK(!DaemonParams::validate(ok, ec));
+  DaemonParams d = ok;
+  d.status_channel = d.vehicle_channel;
+  auto e = DaemonParams::validate(d, ec);
+  REQUIRE(e);
+  CHECK(e->key == "daemon.status_channel");
+  CHECK_THAT(e->message, Catch::Contains("MOTIONCUE_VEHICLE_STATE") && Catch::Contains("vehicle_channel"));
+  d = ok;
+  d.command_channel = d.actuator_channel;
+  e = DaemonParams::validate(d, ec);
+  REQUIRE(e);
+  CHECK(e->key == "daemon.command_channel");
+  d = ok;
+  d.engage_time = 0.1;  // park to neutral in 0.1 s would exceed the leg velocity limit
+  e = DaemonParams::validate(d, ec);
+  REQUIRE(e);
+  CHECK(e->key == "daemon.engage_time_s");
+  d = ok;
+  d.park_length = ec.platform.limits.leg_length_min;  // inside the stroke, but in the guard's margin
+  e = DaemonParams::validate(d, ec);
+  REQUIRE(e);
+  CHECK(e->key == "daemon.park_length_m");
+}

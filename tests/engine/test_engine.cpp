@@ -292,3 +292,27 @@ TEST_CASE("engine: tracking on the thesis cases when the twin's actuators differ
     CHECK(b.max_pos_error < 1.5e-3);
   }
 }
+
+TEST_CASE("engine config: the cueing file's gravity must be the platform's", "[engine][config]") {
+  // The washout adds gravity back with its own g; the inverse dynamics weighs the platform
+  // with the platform's. Two values would leave a constant false specific force.
+  std::string cueing = test::read_file(test::config_dir() / "cueing" / "default.toml");
+  const auto pos = cueing.find("gravity_mps2 = 9.81");
+  REQUIRE(pos != std::string::npos);
+  cueing.replace(pos, 19, "gravity_mps2 = 9.80");
+  test::TempDir dir;
+  test::write_file(dir.path / "cueing.toml", cueing);
+  std::string text = shipped_text_with("");
+  const std::string from = "\"" + (test::config_dir() / "cueing/default.toml").string() + "\"";
+  text.replace(text.find(from), from.size(), "\"" + (dir.path / "cueing.toml").string() + "\"");
+  test::write_file(dir.path / "m.toml", text);
+  try {
+    (void)load_engine_config(dir.path / "m.toml");
+    FAIL("no error");
+  } catch (const ConfigError& err) {
+    CHECK(err.file() == (dir.path / "cueing.toml").string());
+    CHECK(err.key() == "[reference] gravity_mps2");
+    CHECK(err.line() == test::line_of(cueing, "gravity_mps2 = 9.80"));
+    CHECK_THAT(err.what(), Catch::Contains("is 9.8") && Catch::Contains("9.81"));
+  }
+}

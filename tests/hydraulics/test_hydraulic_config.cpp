@@ -119,3 +119,27 @@ TEST_CASE("hydraulics config error: a bad platform table is still reported first
   const auto e = load_modified("upper_mass_kg = 12.0", "upper_mass_kg = -1.0");
   CHECK(e.key() == "[legs] upper_mass_kg");
 }
+
+TEST_CASE("hydraulics config error: a moving mass above the leg's upper part", "[config][hydraulics]") {
+  // The piston and rods are part of [legs] upper_mass_kg (12 kg): 80 kg would count mass
+  // the inverse dynamics does not have.
+  const auto e = load_modified("moving_mass_kg = 12.0", "moving_mass_kg = 80.0");
+  CHECK(e.key() == "[hydraulics] moving_mass_kg");
+  CHECK(e.line() == line_in_default("moving_mass_kg = 12.0"));
+  CHECK_THAT(e.what(), Catch::Contains("is 80 kg") && Catch::Contains("upper_mass_kg = 12 kg"));
+}
+
+TEST_CASE("a platform file without [hydraulics] is a platform, and a bad [hydraulics] is refused either way",
+          "[config][hydraulics]") {
+  std::string text = test::read_file(test::config_dir() / "platforms" / "default.toml");
+  const auto pos = text.find("[hydraulics]");
+  REQUIRE(pos != std::string::npos);
+  test::TempDir dir;
+  test::write_file(dir.path / "kin.toml", text.substr(0, pos));
+  CHECK(!load_hydraulic_params_if_present(dir.path / "kin.toml"));
+  const auto e = test::load_modified_config("platforms/default.toml", "supply_pressure_bar = 210.0",
+                                            "supply_pressure_bar = nan",
+                                            [](const auto& f) { return load_hydraulic_params_if_present(f); });
+  CHECK(e.key() == "[hydraulics] supply_pressure_bar");
+  CHECK_THAT(e.what(), Catch::Contains("nan"));
+}

@@ -123,3 +123,17 @@ TEST_CASE("config error: unknown table", "[config]") {
 TEST_CASE("config error: missing file", "[config]") {
   CHECK_THROWS_AS(load_platform("does/not/exist.toml"), ConfigError);
 }
+
+TEST_CASE("config error: a leg part's centre of gravity beyond the leg", "[config]") {
+  const auto e = load_modified("lower_cg_from_base_joint_m = 0.38", "lower_cg_from_base_joint_m = 5.0");
+  CHECK(e.key() == "[legs] lower_cg_from_base_joint_m");
+  CHECK(e.line() == line_in_default("lower_cg_from_base_joint_m = 0.38"));
+  CHECK_THAT(e.what(), Catch::Contains("is 5 m") && Catch::Contains("leg_length_min_m = 1.3"));
+}
+
+TEST_CASE("config error: gravity other than the Earth's", "[config]") {
+  const auto e = load_modified("gravity_mps2 = 9.81", "gravity_mps2 = 0.0");
+  CHECK(e.key() == "[environment] gravity_mps2");
+  CHECK(e.line() == line_in_default("gravity_mps2 = 9.81"));
+  CHECK_THAT(e.what(), Catch::Contains("[9.7, 9.9]"));
+}

@@ -6,6 +6,7 @@
 /// ConfigError naming file, line, key, value and range.
 
 #include <filesystem>
+#include <optional>
 
 #include "motioncue/hydraulics/hydraulic_params.hpp"
 #include "motioncue/io/config_error.hpp"
@@ -15,5 +16,9 @@ namespace motioncue {
 /// Reads and validates `[hydraulics]` (the rest of the file is validated by
 /// load_platform_params first). A file that fails any check never yields parameters.
 HydraulicParams load_hydraulic_params(const std::filesystem::path& platform_file);
+
+/// The same when the file has a `[hydraulics]` table, else nothing (a platform described
+/// for its kinematics and dynamics only). Either way the whole file is validated.
+std::optional<HydraulicParams> load_hydraulic_params_if_present(const std::filesystem::path& platform_file);
 
 }  // namespace motioncue
