@@ -42,16 +42,23 @@ report::ReplayInput input_for(const std::string& kind, const std::string& path, 
   return in;
 }
 
-void print_summary(const report::ReplaySummary& s, const fs::path& dir) {
-  std::printf("%s: %.1f s simulated in %.3f s (%.0fx real time), plant %s\n", s.name.c_str(), s.duration_s,
-              s.wall_time_s, s.real_time_factor, s.plant_enabled ? "on" : "off");
+void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool figures) {
+  std::printf("%s: %.1f s simulated, plant %s: engine %.3f s (%.0fx real time), with the time series %.3f s (%.0fx)\n",
+              s.name.c_str(), s.duration_s, s.plant_enabled ? "on" : "off", s.wall_time_s, s.real_time_factor,
+              s.run_wall_time_s, s.run_real_time_factor);
   if (s.plant_enabled)
     std::printf("  max leg length error %.3f mm, position error %.3f mm, angle error %.4f deg\n",
                 s.max_leg_length_error_m * 1e3, s.max_position_error_m * 1e3, s.max_angle_error_rad * 180 / M_PI);
   std::printf("  min stroke margin %.1f mm, max leg force %.0f N, guard active %.3f s", s.min_stroke_margin_m * 1e3,
               s.max_leg_force_N, s.guard_active_s);
   if (s.plant_enabled) std::printf(", peak hydraulic power %.1f kW", s.peak_hydraulic_power_W * 1e-3);
-  std::printf("\n  report: %s (summary.json, timeseries.csv, *.png)\n", fs::absolute(dir).string().c_str());
+  std::printf("\n  report: %s (summary.json, timeseries.csv%s)\n", fs::absolute(dir).string().c_str(),
+              figures ? ", *.png" : "");
+  if (s.pump_exceeded_ticks > 0)
+    std::fprintf(stderr,
+                 "motioncue: warning: %s: the legs' demand exceeded the pump's flow or power rating in %ld ticks, "
+                 "the first at t = %.3f s (engine_flags bit %u in timeseries.csv; hydraulic_capacity in summary.json)\n",
+                 s.name.c_str(), s.pump_exceeded_ticks, s.first_pump_exceeded_s, 10u);
 }
 
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
@@ -75,7 +82,7 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
               r.ticks, r.tick_gaps, r.missing_samples, log.samples.size(), log.decode_errors, r.max_length_diff,
               r.max_velocity_diff, r.max_force_diff, r.max_actual_diff,
               same ? "reproduced (all within 1e-9)" : "DIFFERENT");
-  if (!a.quiet) print_summary(s, a.out);
+  if (!a.quiet) print_summary(s, a.out, !a.no_figures);
   return same ? 0 : 3;
 }
 
@@ -130,7 +137,7 @@ int run(const ReplayArgs& a) {
       std::fprintf(stderr, "motioncue: error: %s: %s\n", jobs[i].second.c_str(), errors[i].c_str());
       ++failed;
     } else if (!a.quiet) {
-      print_summary(results[i], dirs[i]);
+      print_summary(results[i], dirs[i], !a.no_figures);
     }
   }
   return failed ? 1 : 0;

@@ -229,8 +229,9 @@ void Engine::finish_tick() noexcept {
     if (pc.supply_pressure_low) raise(out_.status, EngineCode::Saturated, kEngineSupplyLow);
     if (pc.end_stop) raise(out_.status, EngineCode::Saturated, kEngineEndStop);
     if (is_error(ps)) raise(out_.status, EngineCode::PlantFailed, kEnginePlantFailed);
-    capacity_.record(plant_->mean_load_flow(), plant_->load_pressure(), plant_->supply_pressure(),
-                     pc.current_saturated, dt);
+    if (capacity_.record(plant_->mean_load_flow(), plant_->load_pressure(), plant_->supply_pressure(),
+                         pc.current_saturated, dt))
+      raise(out_.status, EngineCode::Saturated, kEnginePumpExceeded);
     actual_motion(velocity_before);
   } else {
     // A real motion base: the command is what is sent; the "actual" motion is the command.

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -34,7 +35,8 @@ const std::vector<std::string>& timeseries_columns() {
         for (const char* ax : {"x", "y", "z"}) h.push_back(std::string(pre) + "f_" + who + "_" + ax + "_mps2");
         for (const char* ax : {"x", "y", "z"}) h.push_back(std::string(pre) + "w_" + who + "_" + ax + "_radps");
       }
-    for (const char* c : {"tilt_pitch_rad", "tilt_roll_rad", "guard_active", "stroke_margin_m"}) h.push_back(c);
+    for (const char* c : {"tilt_pitch_rad", "tilt_roll_rad", "guard_active", "stroke_margin_m", "engine_flags"})
+      h.push_back(c);
     return h;
   }();
   return cols;
@@ -49,10 +51,13 @@ void write_header(std::FILE* f) {
   std::fputs(h.c_str(), f);
 }
 
+// ",%.9g" without printf's parsing and locale work: std::to_chars with a precision is
+// specified to give printf's digits (a third of the time per number here).
 void put(std::string& line, double v) {
-  char b[32];
-  const int n = std::snprintf(b, sizeof b, ",%.9g", v);
-  line.append(b, std::size_t(n));
+  char b[40];
+  b[0] = ',';
+  const auto r = std::to_chars(b + 1, b + sizeof b, v, std::chars_format::general, 9);
+  line.append(b, std::size_t(r.ptr - b));
 }
 
 void write_row(std::FILE* f, const EngineOutput& o, std::string& line) {
@@ -86,6 +91,8 @@ void write_row(std::FILE* f, const EngineOutput& o, std::string& line) {
   put(line, o.washout.rpy_tilt.x());
   line += (o.status.flags & kEngineGuardActive) ? ",1" : ",0";
   put(line, o.stroke_margin);
+  line += ',';
+  line += std::to_string(o.status.flags);
   line += '\n';
   std::fwrite(line.data(), 1, line.size(), f);
 }
@@ -138,6 +145,7 @@ struct ReplayRecorder::Impl {
   ReplaySummary s;
   Progress progress;
   bool finished = false;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   Impl(const EngineConfig& c, std::string name, std::string source, std::size_t expected, const ReplayOptions& o)
       : config(c),
@@ -184,6 +192,9 @@ void ReplayRecorder::record(const EngineOutput& o, double step_seconds) {
   ReplaySummary& s = d.s;
   d.engine_seconds += step_seconds;
   s.status_counts[int(o.status.code)] += 1;
+  if (o.status.flags & kEnginePumpExceeded) {
+    if (s.pump_exceeded_ticks++ == 0) s.first_pump_exceeded_s = o.time;
+  }
   s.max_leg_length_error_m = std::max(s.max_leg_length_error_m, (o.plant.length - o.legs_command.length).cwiseAbs().maxCoeff());
   s.max_position_error_m =
       std::max(s.max_position_error_m, (o.actual.pose.p_NoPo_B - o.command.pose.p_NoPo_B).cwiseAbs().maxCoeff());
@@ -213,6 +224,8 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   s.guard_active_s = double(engine.guard_active_ticks()) * d.config.dt;
   s.wall_time_s = d.engine_seconds;
   s.real_time_factor = d.engine_seconds > 0 ? s.duration_s / d.engine_seconds : 0.0;
+  s.run_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - d.started).count();
+  s.run_real_time_factor = s.run_wall_time_s > 0 ? s.duration_s / s.run_wall_time_s : 0.0;
   s.peak_hydraulic_power_W = d.config.plant_enabled ? engine.capacity().peak_supply_power : 0.0;
   s.stroke_use = (d.lmax - d.lmin) / (lim.leg_length_max - lim.leg_length_min);
   const LegVector& L0 = engine.platform().neutral_lengths();
@@ -228,7 +241,15 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
     if (!err.empty()) std::fprintf(stderr, "motioncue: warning: figures not drawn: %s\n", err.c_str());
     fs::remove(d.tmp / "plotdata.csv");
   }
-  // Success: move every file into place.
+  // Success: a previous report's files that this run did not make (its figures, when this
+  // one has --no-figures) would pose as this run's: remove them; then move every file into
+  // place. Only the replay's own file names are touched.
+  for (const auto& e : fs::directory_iterator(d.options.out_dir)) {
+    const std::string n = e.path().filename().string();
+    const bool ours = n == "summary.json" || n == "timeseries.csv" || n == "figures.gp" || n == "plotdata.csv" ||
+                      n == "hydraulics.png" || n == "perception.png" || (n.rfind("fig4_", 0) == 0 && e.path().extension() == ".png");
+    if (ours && e.is_regular_file() && !fs::exists(d.tmp / n)) fs::remove(e.path());
+  }
   for (const auto& e : fs::directory_iterator(d.tmp)) {
     const fs::path dst = d.options.out_dir / e.path().filename();
     fs::remove_all(dst);

@@ -28,6 +28,8 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   j.key("guard_active_s").value(s.guard_active_s);
   j.key("real_time_factor").value(s.real_time_factor);
   j.key("engine_wall_time_s").value(s.wall_time_s);
+  j.key("run_real_time_factor").value(s.run_real_time_factor);
+  j.key("run_wall_time_s").value(s.run_wall_time_s);
   j.key("stroke_use_per_leg").array({s.stroke_use.data(), s.stroke_use.data() + 6});
   j.key("peak_stroke_use_per_leg").array({s.peak_stroke_use.data(), s.peak_stroke_use.data() + 6});
   j.key("ticks_by_status").object();
@@ -73,6 +75,7 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
     j.key("current_saturated_ticks").value(r.current_saturated_periods);
     j.key("pump_flow_exceeded_ticks").value(r.flow_exceeded_periods);
     j.key("pump_power_exceeded_ticks").value(r.power_exceeded_periods);
+    j.key("pump_exceeded_first_s").value(s.first_pump_exceeded_s);  // −1: never
     j.key("pump_flow_max_m3ps").value(config.hydraulics.pump_flow_max);
     j.key("pump_power_max_W").value(config.hydraulics.pump_power_max);
     j.key("within_capacity").value(r.within_capacity());

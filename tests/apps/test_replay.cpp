@@ -99,6 +99,25 @@ TEST_CASE("replay: the plant overrides reach the engine and the summary names th
   CHECK(!fs::exists(dir.path / "c" / "summary.json"));
 }
 
+TEST_CASE("replay: a report folder reused without figures keeps no figure of the earlier run", "[replay]") {
+  test::TempDir dir;
+  const std::string out = " --out '" + (dir.path / "r").string() + "'";
+  REQUIRE(motioncue_cli("replay --quiet --scenario " + scenario("thesis_case1.toml") + out, dir.path).status == 0);
+  REQUIRE(fs::exists(dir.path / "r" / "fig4_11_16_platform_pose.png"));
+  test::write_file(dir.path / "r" / "notes.txt", "mine");
+  const Run r = motioncue_cli("replay --quiet --no-figures --scenario " + scenario("thesis_case2.toml") + out, dir.path);
+  REQUIRE(r.status == 0);
+  for (const auto& e : fs::directory_iterator(dir.path / "r")) CHECK(e.path().extension() != ".png");
+  CHECK(!fs::exists(dir.path / "r" / "figures.gp"));
+  CHECK(test::read_file(dir.path / "r" / "notes.txt") == "mine");  // not a replay file: left alone
+  const std::string js = test::read_file(dir.path / "r" / "summary.json");
+  CHECK_THAT(js, Catch::Contains("\"name\": \"thesis_case2\""));
+  // Both real-time factors: the engine's alone, and the run's with the time series written.
+  CHECK(json_number(js, "run_real_time_factor") > 0.0);
+  CHECK(json_number(js, "run_real_time_factor") < json_number(js, "real_time_factor"));
+  CHECK(json_number(js, "run_wall_time_s") > json_number(js, "engine_wall_time_s"));
+}
+
 TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay]") {
   test::TempDir dir;
   for (const char* o : {"a", "b"})
@@ -188,4 +207,42 @@ TEST_CASE("replay: a failure halfway leaves the earlier result intact and no par
   CHECK_THAT(r.err, Catch::Contains("nope.toml"));
   CHECK(test::read_file(out / "summary.json") == before);
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
+}
+
+TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series and warned about", "[replay]") {
+  // A 1 L/min pump cannot feed Case 1: every moving tick exceeds it.
+  test::TempDir dir;
+  std::string platform = test::read_file(test::config_dir() / "platforms" / "default.toml");
+  const std::string from = "pump_flow_max_Lpm = 150.0";
+  REQUIRE(platform.find(from) != std::string::npos);
+  platform.replace(platform.find(from), from.size(), "pump_flow_max_Lpm = 1.0");
+  test::write_file(dir.path / "platform.toml", platform);
+  std::string engine = test::read_file(test::config_dir() / "motioncue.toml");
+  for (const char* f : {"cueing/default.toml", "vehicles/passenger_car.toml", "servo/default.toml"}) {
+    const std::string q = std::string("\"") + f + "\"";
+    engine.replace(engine.find(q), q.size(), "\"" + (test::config_dir() / f).string() + "\"");
+  }
+  engine.replace(engine.find("\"platforms/default.toml\""), 24, "\"" + (dir.path / "platform.toml").string() + "\"");
+  test::write_file(dir.path / "m.toml", engine);
+  const Run r = motioncue_cli("replay --no-figures --config '" + (dir.path / "m.toml").string() + "' --scenario " +
+                                  scenario("thesis_case1.toml") + " --out '" + (dir.path / "r").string() + "'",
+                              dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.err, Catch::Contains("exceeded the pump's flow or power rating") && Catch::Contains("thesis_case1"));
+  const std::string js = test::read_file(dir.path / "r" / "summary.json");
+  CHECK(json_number(js, "pump_flow_exceeded_ticks") > 1000);
+  CHECK(json_number(js, "pump_exceeded_first_s") >= 0.0);
+  const CsvTable t = csv(dir.path / "r" / "timeseries.csv");
+  const auto flags = t.numbers("engine_flags");
+  long flagged = 0;
+  for (double f : flags) flagged += (long(f) & 1024) ? 1 : 0;
+  CHECK(flagged == long(json_number(js, "pump_flow_exceeded_ticks")));
+  // The shipped 150 L/min pump: no tick flagged, no warning.
+  const Run ok = motioncue_cli("replay --no-figures --scenario " + scenario("thesis_case1.toml") + " --out '" +
+                                   (dir.path / "s").string() + "'",
+                               dir.path);
+  REQUIRE(ok.status == 0);
+  CHECK(ok.err.find("pump") == std::string::npos);
+  for (double f : csv(dir.path / "s" / "timeseries.csv").numbers("engine_flags")) CHECK((long(f) & 1024) == 0);
 }

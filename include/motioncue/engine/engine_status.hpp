@@ -19,6 +19,7 @@ enum EngineFlag : std::uint32_t {
   kEngineFkFailed = 1u << 7,        ///< the actual pose could not be determined this tick
   kEngineDynamicsSingular = 1u << 8,  ///< inverse dynamics singular: forces held
   kEnginePlantFailed = 1u << 9,     ///< the plant's integrator failed this tick
+  kEnginePumpExceeded = 1u << 10,   ///< the legs' total flow or supply power exceeded the pump's rating (plant)
 };
 
 /// Most severe first (the value of `code` is the highest-ranked condition present).
@@ -26,7 +27,7 @@ enum class EngineCode : std::uint8_t {
   Ok = 0,
   InputLimited,       ///< warning
   GuardActive,        ///< warning: the platform is held inside its workspace
-  Saturated,          ///< warning: current or pressure saturation, supply low, end stop
+  Saturated,          ///< warning: current or pressure saturation, supply low, end stop, pump rating exceeded
   InputRejected,      ///< warning: a sample was bad
   FkFailed,           ///< error: actual pose unknown this tick
   DynamicsSingular,   ///< error

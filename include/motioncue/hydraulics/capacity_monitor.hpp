@@ -60,8 +60,9 @@ class CapacityMonitor {
   void reset() noexcept { r_ = CapacityReport{}; sum_flow_.setZero(); sum_total_ = sum_power_ = 0.0; }
 
   /// One period of length dt (s): mean load flows (m³/s), load pressures (Pa), supply
-  /// pressure (Pa) and the bits of the legs whose current was clipped.
-  void record(const LegVector& load_flow, const LegVector& load_pressure, double supply_pressure,
+  /// pressure (Pa) and the bits of the legs whose current was clipped. Returns true when
+  /// this period's total flow or supply power exceeded the pump's rating.
+  bool record(const LegVector& load_flow, const LegVector& load_pressure, double supply_pressure,
               std::uint8_t current_saturated, double dt) noexcept {
     const LegVector q = load_flow.cwiseAbs();
     const double total = q.sum();
@@ -75,6 +76,7 @@ class CapacityMonitor {
     r_.peak_pressure_ratio = std::max(r_.peak_pressure_ratio, ratio);
     if (ratio >= s_.force_saturation_ratio) ++r_.force_saturated_periods;
     if (current_saturated) ++r_.current_saturated_periods;
+    const bool exceeded = total > p_.pump_flow_max || Ps * total > p_.pump_power_max;
     if (total > p_.pump_flow_max) {
       if (r_.first_flow_exceeded < 0) r_.first_flow_exceeded = r_.periods;
       ++r_.flow_exceeded_periods;
@@ -93,6 +95,7 @@ class CapacityMonitor {
       r_.mean_total_flow = sum_total_ / r_.duration;
       r_.mean_supply_power = sum_power_ / r_.duration;
     }
+    return exceeded;
   }
 
   const CapacityReport& report() const noexcept { return r_; }

@@ -42,8 +42,14 @@ struct ReplaySummary {
   double max_leg_force_N = 0.0;          ///< max |F| (inverse dynamics)
   double peak_hydraulic_power_W = 0.0;   ///< P_s·Σ|Q_L| (plant on)
   double guard_active_s = 0.0;
+  long pump_exceeded_ticks = 0;          ///< ticks whose flow or supply power exceeded the pump's rating
+  double first_pump_exceeded_s = -1.0;   ///< time of the first such tick, −1 if none
   double real_time_factor = 0.0;         ///< simulated time / wall time of the engine ticks
   double wall_time_s = 0.0;              ///< engine ticks only
+  /// The whole run from the recorder's start to timeseries.csv closed: engine ticks, the
+  /// scores and writing the time series (not the input's preparation, not the figures).
+  double run_wall_time_s = 0.0;
+  double run_real_time_factor = 0.0;     ///< simulated time / run_wall_time_s
   LegVector stroke_use = LegVector::Zero();  ///< fraction of each leg's stroke swept by the command
   /// Per leg, the largest excursion of the command from the neutral length as a fraction
   /// of the stroke available in that direction, max((L − L₀)/(L_max − L₀), (L₀ − L)/(L₀ − L_min)):
