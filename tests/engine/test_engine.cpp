@@ -124,12 +124,17 @@ TEST_CASE("engine: violent random vehicle input never commands beyond the limits
   const auto& lim = e.platform().limits();
   std::mt19937_64 rng(61);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int sequences = std::max(20, test::random_count() / 100);
+  // 2000 seeded sequences (the first 20 of 3 s, the rest of 1 s), each new random values
+  // every 1..50 ticks: jumps of up to 1000 m/s² and 50 rad/s, NaN bursts.
+  const int sequences = std::max(2000, test::random_count() / 5);
+  long ticks = 0, violations = 0;
+  std::string first;
   for (int s = 0; s < sequences; ++s) {
     e.reset();
     LegState prev = e.output().legs_command;
     VehicleState v;
-    for (int i = 0; i < 3000; ++i) {
+    const int n = s < 20 ? 3000 : 1000;
+    for (int i = 0; i < n; ++i) {
       v.time = i * c.dt;
       if (i % (1 + s % 50) == 0) {  // discontinuous: new random values every few ticks
         v.a_IVo_V = Vector3(u(rng), u(rng), u(rng)) * (s % 3 == 0 ? 1e3 : 30.0);
@@ -139,17 +144,23 @@ TEST_CASE("engine: violent random vehicle input never commands beyond the limits
         if (s % 7 == 0 && i % 13 == 0) v.a_IVo_V.x() = std::numeric_limits<double>::quiet_NaN();
       }
       e.step(v);
+      ++ticks;
       const LegState& cmd = e.output().legs_command;
-      REQUIRE(cmd.length.allFinite());
-      REQUIRE(e.output().force.allFinite());
-      REQUIRE(cmd.length.minCoeff() >= lim.leg_length_min + c.guard.stroke_margin);
-      REQUIRE(cmd.length.maxCoeff() <= lim.leg_length_max - c.guard.stroke_margin);
-      REQUIRE(cmd.velocity.cwiseAbs().maxCoeff() <= lim.leg_velocity_max * (1 + 1e-12));
-      REQUIRE(cmd.acceleration.cwiseAbs().maxCoeff() <= lim.leg_acceleration_max * (1 + 1e-12));
-      REQUIRE((cmd.velocity - prev.velocity).cwiseAbs().maxCoeff() <= lim.leg_acceleration_max * c.dt * (1 + 1e-9));
+      const bool ok = cmd.length.allFinite() && cmd.velocity.allFinite() && e.output().force.allFinite() &&
+                      cmd.length.minCoeff() >= lim.leg_length_min + c.guard.stroke_margin &&
+                      cmd.length.maxCoeff() <= lim.leg_length_max - c.guard.stroke_margin &&
+                      cmd.velocity.cwiseAbs().maxCoeff() <= lim.leg_velocity_max * (1 + 1e-12) &&
+                      cmd.acceleration.cwiseAbs().maxCoeff() <= lim.leg_acceleration_max * (1 + 1e-12) &&
+                      (cmd.velocity - prev.velocity).cwiseAbs().maxCoeff() <= lim.leg_acceleration_max * c.dt * (1 + 1e-9);
+      if (!ok && violations++ == 0)
+        first = "sequence " + std::to_string(s) + ", tick " + std::to_string(i) + ": lengths " +
+                std::to_string(cmd.length.minCoeff()) + ".." + std::to_string(cmd.length.maxCoeff()) + " m, |v| " +
+                std::to_string(cmd.velocity.cwiseAbs().maxCoeff()) + " m/s";
       prev = cmd;
     }
   }
+  INFO(sequences << " sequences, " << ticks << " ticks; first violation: " << (first.empty() ? "none" : first));
+  CHECK(violations == 0);
 }
 
 TEST_CASE("engine: deterministic to the bit", "[engine]") {
