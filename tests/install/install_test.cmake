@@ -33,3 +33,17 @@ if(EXISTS "${prefix}/bin/motioncue")
     message(FATAL_ERROR "installed motioncue did not use the installed config: ${rc}\n${out}\n${err}")
   endif()
 endif()
+# ... and so does a replay, whose engine file names the other files relative to itself
+# (the scenario too is read from the installed config).
+if(EXISTS "${prefix}/bin/motioncue")
+  execute_process(COMMAND "${prefix}/bin/motioncue" replay --quiet --no-figures
+                          --scenario "${prefix}/share/motioncue/config/scenarios/thesis_case1.toml" --out "${WORK_DIR}/replay"
+                  WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc OR NOT EXISTS "${WORK_DIR}/replay/summary.json")
+    message(FATAL_ERROR "installed motioncue replay failed: ${rc}\n${out}\n${err}")
+  endif()
+  file(READ "${WORK_DIR}/replay/summary.json" summary)
+  if(NOT summary MATCHES "share/motioncue/config/motioncue.toml")
+    message(FATAL_ERROR "installed motioncue replay did not use the installed engine config:\n${summary}")
+  endif()
+endif()
