@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 #include "motioncue/engine/engine_config.hpp"
 
@@ -21,11 +22,14 @@ std::string engine_config_path(const std::string& given);
 /// The engine options that replay and omct share: --config and the plant overrides
 /// --plant, --integrator, --load-model (engine_options.cpp). Empty: as configured.
 struct EngineOptions {
-  std::string config, plant, integrator, load_model;
+  std::vector<std::string> configs;  ///< --config; several only where `several` was allowed
+  std::string plant, integrator, load_model;
+  const std::string& config() const { static const std::string none; return configs.empty() ? none : configs.front(); }
 };
-void add_engine_options(CLI::App& command, EngineOptions& options);
-/// Loads the configuration (throws ConfigError) and applies the overrides.
-EngineConfig load_engine_config(const EngineOptions& options);
+/// `several`: --config may be repeated (a comparison of configurations).
+void add_engine_options(CLI::App& command, EngineOptions& options, bool several = false);
+/// Loads --config number `index` (throws ConfigError) and applies the overrides.
+EngineConfig load_engine_config(const EngineOptions& options, std::size_t index = 0);
 
 /// Resolves --platform (empty: the shipped default).
 std::string platform_path(const std::string& given);

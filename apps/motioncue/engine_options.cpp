@@ -8,16 +8,20 @@ std::string engine_config_path(const std::string& given) {
   return given.empty() ? default_engine_config_path().string() : given;
 }
 
-void add_engine_options(CLI::App& r, EngineOptions& o) {
-  r.add_option("--config", o.config, "Engine configuration (default: the shipped motioncue.toml)");
+void add_engine_options(CLI::App& r, EngineOptions& o, bool several) {
+  auto* c = r.add_option("--config", o.configs,
+                         several ? "Engine configuration (default: the shipped motioncue.toml); repeat it to compare "
+                                   "configurations on the same drives, a report folder per configuration"
+                                 : "Engine configuration (default: the shipped motioncue.toml)");
+  if (!several) c->expected(1);
   r.add_option("--plant", o.plant, "Override the configuration: hydraulic plant on or off")->check(CLI::IsMember({"on", "off"}));
   r.add_option("--integrator", o.integrator, "Override the plant integrator")
       ->check(CLI::IsMember({"cvode", "rk4", "trapezoidal"}));
   r.add_option("--load-model", o.load_model, "Override the plant's load model")->check(CLI::IsMember({"reference", "coupled"}));
 }
 
-EngineConfig load_engine_config(const EngineOptions& o) {
-  EngineConfig c = motioncue::load_engine_config(engine_config_path(o.config));
+EngineConfig load_engine_config(const EngineOptions& o, std::size_t index) {
+  EngineConfig c = motioncue::load_engine_config(engine_config_path(index < o.configs.size() ? o.configs[index] : ""));
   if (o.plant == "on") c.plant_enabled = true;
   if (o.plant == "off") c.plant_enabled = false;
   if (o.integrator == "cvode") c.servo.plant.integrator = PlantIntegrator::Cvode;

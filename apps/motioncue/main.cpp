@@ -15,7 +15,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every command-line error exits 2, like a bad file.
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
   } catch (const motioncue::ConfigError& e) {
     std::fprintf(stderr, "motioncue: error: %s\n", e.what());
     return 2;

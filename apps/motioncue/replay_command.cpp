@@ -63,7 +63,7 @@ void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool fig
 
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
-  const DaemonParams dp = load_daemon_params(engine_config_path(a.engine.config), c);
+  const DaemonParams dp = load_daemon_params(engine_config_path(a.engine.config()), c);
   const LcmLog log = read_lcm_log(file, dp);
   report::ReplayOptions opt;
   opt.out_dir = a.out;
@@ -87,41 +87,58 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
 }
 
 int run(const ReplayArgs& a) {
-  EngineConfig c = load_engine_config(a.engine);
   // An LCM log replays the daemon itself (its motion-base states and cue gains included).
   if (!a.lcm_logs.empty()) {
-    if (!a.scenarios.empty() || !a.inputs.empty() || a.lcm_logs.size() > 1)
-      throw ConfigError("", 0, "", "--lcm-log replays one log on its own; give it without --scenario or --input");
-    return run_lcm_log(a, c);
+    if (!a.scenarios.empty() || !a.inputs.empty() || a.lcm_logs.size() > 1 || a.engine.configs.size() > 1)
+      throw ConfigError("", 0, "", "--lcm-log replays one log on its own, with one --config; give it without --scenario or --input");
+    return run_lcm_log(a, load_engine_config(a.engine));
   }
-  std::vector<std::pair<std::string, std::string>> jobs;
-  for (const auto& s : a.scenarios) jobs.push_back({"scenario", s});
-  for (const auto& s : a.inputs) jobs.push_back({"input", s});
-  if (jobs.empty()) throw ConfigError("", 0, "", "nothing to replay: give --scenario FILE or --input FILE.csv");
-  // Read and check every input before running anything.
-  std::vector<report::ReplayInput> inputs;
-  for (const auto& [kind, path] : jobs) inputs.push_back(input_for(kind, path, c));
-  const bool single = inputs.size() == 1;
-  std::vector<fs::path> dirs;
-  for (const auto& in : inputs) dirs.push_back(single ? fs::path(a.out) : fs::path(a.out) / in.name);
-  for (std::size_t i = 0; i < dirs.size(); ++i)
+  // Every configuration (several: a comparison, e.g. of tunings) on every drive.
+  std::vector<EngineConfig> configs;
+  for (std::size_t k = 0; k < std::max<std::size_t>(1, a.engine.configs.size()); ++k)
+    configs.push_back(load_engine_config(a.engine, k));
+  std::vector<std::pair<std::string, std::string>> drives;
+  for (const auto& s : a.scenarios) drives.push_back({"scenario", s});
+  for (const auto& s : a.inputs) drives.push_back({"input", s});
+  if (drives.empty()) throw ConfigError("", 0, "", "nothing to replay: give --scenario FILE or --input FILE.csv");
+  if (fs::exists(a.out) && !fs::is_directory(a.out))
+    throw ConfigError("", 0, "--out", "\"" + a.out + "\" is a file; the report needs a folder (it is created when missing)");
+  // Read and check every input before running anything (sampled at each configuration's tick).
+  struct Job {
+    std::size_t config;
+    std::string source;
+    report::ReplayInput input;
+    fs::path dir;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t k = 0; k < configs.size(); ++k)
+    for (const auto& [kind, path] : drives) jobs.push_back({k, path, input_for(kind, path, configs[k]), {}});
+  for (Job& j : jobs) {
+    j.dir = fs::path(a.out);
+    if (configs.size() > 1) j.dir /= configs[j.config].file.stem();
+    if (drives.size() > 1) j.dir /= j.input.name;
+  }
+  for (std::size_t i = 0; i < jobs.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (dirs[i] == dirs[j]) throw ConfigError(jobs[i].second, 0, "", "two inputs are both named \"" + inputs[i].name + "\"; their reports would overwrite each other");
+      if (jobs[i].dir == jobs[j].dir)
+        throw ConfigError(jobs[i].source, 0, "", "two runs would write the same report folder " + jobs[i].dir.string() +
+                                                     " (inputs or configurations with the same name)");
+  const bool single = jobs.size() == 1;
   report::ReplayOptions opt;
   opt.decimate = a.decimate;
   opt.figures = !a.no_figures;
   opt.progress = !a.quiet && single;
-  std::vector<report::ReplaySummary> results(inputs.size());
-  std::vector<std::string> errors(inputs.size());
+  std::vector<report::ReplaySummary> results(jobs.size());
+  std::vector<std::string> errors(jobs.size());
   std::atomic<std::size_t> next{0};
   const unsigned n_threads =
-      std::min<unsigned>(unsigned(inputs.size()), a.jobs > 0 ? unsigned(a.jobs) : std::max(1u, std::thread::hardware_concurrency()));
-  const auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < inputs.size();) {
+      std::min<unsigned>(unsigned(jobs.size()), a.jobs > 0 ? unsigned(a.jobs) : std::max(1u, std::thread::hardware_concurrency()));
+  const auto worker = [&] {  // one engine per run; engines share nothing mutable
+    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
       try {
         report::ReplayOptions o = opt;
-        o.out_dir = dirs[i];
-        results[i] = report::run_replay(c, inputs[i], o);
+        o.out_dir = jobs[i].dir;
+        results[i] = report::run_replay(configs[jobs[i].config], jobs[i].input, o);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }
@@ -132,12 +149,13 @@ int run(const ReplayArgs& a) {
   worker();
   for (auto& t : pool) t.join();
   int failed = 0;
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!errors[i].empty()) {
-      std::fprintf(stderr, "motioncue: error: %s: %s\n", jobs[i].second.c_str(), errors[i].c_str());
+      std::fprintf(stderr, "motioncue: error: %s: %s\n", jobs[i].source.c_str(), errors[i].c_str());
       ++failed;
     } else if (!a.quiet) {
-      print_summary(results[i], dirs[i], !a.no_figures);
+      if (configs.size() > 1) std::printf("[%s] ", configs[jobs[i].config].file.string().c_str());
+      print_summary(results[i], jobs[i].dir, !a.no_figures);
     }
   }
   return failed ? 1 : 0;
@@ -148,7 +166,7 @@ int run(const ReplayArgs& a) {
 void add_replay_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<ReplayArgs>();
   auto* r = app.add_subcommand("replay", "Run the engine offline on scripted or recorded drives and write a report");
-  add_engine_options(*r, a->engine);
+  add_engine_options(*r, a->engine, true);
   r->add_option("--scenario", a->scenarios, "Scenario TOML driving the built-in half-car (repeatable)");
   r->add_option("--input", a->inputs, "Recorded drive, CSV of vehicle states (repeatable)");
   r->add_option("--lcm-log", a->lcm_logs,

@@ -29,7 +29,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "No log lines");
   app.add_flag("--no-realtime", no_realtime, "Do not ask for SCHED_FIFO and mlockall");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; every command-line error exits 2, like a bad configuration file.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   // Signals are taken by one thread with sigwait; every other thread has them blocked.
   sigset_t sigs;

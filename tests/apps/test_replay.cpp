@@ -94,7 +94,7 @@ TEST_CASE("replay: the plant overrides reach the engine and the summary names th
   CHECK_THAT(js, Catch::Contains("\"plant\": \"off\""));
   CHECK(json_number(js, "max_leg_length_error_m") == 0.0);  // the "actual" motion is the command
   r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --load-model stiff" + out("c"), dir.path);
-  CHECK(r.status != 0);
+  CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--load-model") && Catch::Contains("stiff"));
   CHECK(!fs::exists(dir.path / "c" / "summary.json"));
 }
@@ -245,4 +245,34 @@ TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series
   REQUIRE(ok.status == 0);
   CHECK(ok.err.find("pump") == std::string::npos);
   for (double f : csv(dir.path / "s" / "timeseries.csv").numbers("engine_flags")) CHECK((long(f) & 1024) == 0);
+}
+
+TEST_CASE("replay: several --config compare configurations on the same drives, in parallel, a folder each", "[replay]") {
+  test::TempDir dir;
+  const std::string cfg = (test::config_dir() / "motioncue.toml").string(),
+                    agg = (test::config_dir() / "motioncue_aggressive.toml").string();
+  const Run r = motioncue_cli("replay --quiet --no-figures --jobs 2 --config '" + cfg + "' --config '" + agg +
+                                  "' --scenario " + scenario("thesis_case1.toml") + " --scenario " +
+                                  scenario("hard_brake.toml") + " --out '" + (dir.path / "cmp").string() + "'",
+                              dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* c : {"motioncue", "motioncue_aggressive"})
+    for (const char* d : {"thesis_case1", "hard_brake"}) CHECK(fs::exists(dir.path / "cmp" / c / d / "summary.json"));
+  // Each equals its single run.
+  const Run one = motioncue_cli("replay --quiet --no-figures --config '" + agg + "' --scenario " +
+                                    scenario("hard_brake.toml") + " --out '" + (dir.path / "one").string() + "'",
+                                dir.path);
+  REQUIRE(one.status == 0);
+  CHECK(test::read_file(dir.path / "cmp" / "motioncue_aggressive" / "hard_brake" / "timeseries.csv") ==
+        test::read_file(dir.path / "one" / "timeseries.csv"));
+  CHECK(test::read_file(dir.path / "cmp" / "motioncue" / "hard_brake" / "timeseries.csv") !=
+        test::read_file(dir.path / "one" / "timeseries.csv"));
+  // An existing file as the report folder is refused, naming --out, before anything runs.
+  test::write_file(dir.path / "afile", "x");
+  const Run bad = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --out '" +
+                                    (dir.path / "afile").string() + "'",
+                                dir.path);
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--out") && Catch::Contains("is a file"));
 }

@@ -111,6 +111,9 @@ TEST_CASE("omct: a bad option or test name is refused, naming it, and writes not
   CHECK_THAT(r.err, Catch::Contains("--whole-tolerance") && Catch::Contains("is 2") && Catch::Contains("(0, 1)"));
   CHECK(!fs::exists(dir.path / "a" / "omct.csv"));
   CHECK(!fs::exists(dir.path / "b" / "omct.csv"));
+  r = motioncue_cli("omct --short --config a.toml --config b.toml --out " + q(dir.path / "d"), dir.path);
+  CHECK(r.status == 2);  // omct measures one configuration
+  CHECK_THAT(r.err, Catch::Contains("--config"));
   CHECK(!fs::exists(dir.path / "c" / "omct.csv"));
 }
 
