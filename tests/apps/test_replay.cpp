@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -206,6 +207,20 @@ TEST_CASE("replay: a failure halfway leaves the earlier result intact and no par
   CHECK(r.status != 0);
   CHECK_THAT(r.err, Catch::Contains("nope.toml"));
   CHECK(test::read_file(out / "summary.json") == before);
+  for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
+
+  // A run that really fails halfway: the shell limits the size of any file the tool writes
+  // to 256 kB (SIGXFSZ ignored, so the write fails with EFBIG instead of killing it), and
+  // the time series (about 30 MB) cannot be written to the end.
+  const std::string cmd = "ulimit -f 512; trap '' XFSZ; '" + std::string(MOTIONCUE_CLI) +
+                          "' replay --no-figures --quiet --plant off --scenario " + scenario("thesis_case1.toml") +
+                          " --out '" + out.string() + "' 2> '" + (dir.path / "err2.txt").string() + "'";
+  const int st = std::system(("sh -c \"" + cmd + "\"").c_str());
+  CHECK(WIFEXITED(st));
+  CHECK(WEXITSTATUS(st) != 0);
+  CHECK_THAT(test::read_file(dir.path / "err2.txt"), Catch::Contains("timeseries.csv") && Catch::Contains("failed"));
+  CHECK(test::read_file(out / "summary.json") == before);  // the earlier, complete result
+  CHECK(fs::file_size(out / "timeseries.csv") > 0);
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
 }
 
