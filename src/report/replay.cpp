@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "motioncue/report/gnuplot.hpp"
@@ -244,7 +245,14 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   // Success: a previous report's files that this run did not make (its figures, when this
   // one has --no-figures) would pose as this run's: remove them; then move every file into
   // place. Only the replay's own file names are touched.
+  // Only in a folder that holds a replay report already (its summary.json is ours).
+  const bool earlier_report = [&] {
+    std::ifstream f(d.options.out_dir / "summary.json");
+    const std::string head((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return head.find("\"ticks_by_status\"") != std::string::npos && head.find("\"real_time_factor\"") != std::string::npos;
+  }();
   for (const auto& e : fs::directory_iterator(d.options.out_dir)) {
+    if (!earlier_report) break;
     const std::string n = e.path().filename().string();
     const bool ours = n == "summary.json" || n == "timeseries.csv" || n == "figures.gp" || n == "plotdata.csv" ||
                       n == "hydraulics.png" || n == "perception.png" || (n.rfind("fig4_", 0) == 0 && e.path().extension() == ".png");

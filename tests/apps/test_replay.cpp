@@ -117,6 +117,14 @@ TEST_CASE("replay: a report folder reused without figures keeps no figure of the
   CHECK(json_number(js, "run_real_time_factor") > 0.0);
   CHECK(json_number(js, "run_real_time_factor") < json_number(js, "real_time_factor"));
   CHECK(json_number(js, "run_wall_time_s") > json_number(js, "engine_wall_time_s"));
+  // A folder that holds no replay report: a picture of the user's named like ours stays.
+  fs::create_directories(dir.path / "mine");
+  test::write_file(dir.path / "mine" / "perception.png", "my picture");
+  REQUIRE(motioncue_cli("replay --quiet --no-figures --scenario " + scenario("thesis_case1.toml") + " --out '" +
+                            (dir.path / "mine").string() + "'",
+                        dir.path)
+              .status == 0);
+  CHECK(test::read_file(dir.path / "mine" / "perception.png") == "my picture");
 }
 
 TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay]") {
