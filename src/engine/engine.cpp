@@ -71,7 +71,7 @@ void Engine::reset_at(const LegVector& lengths) noexcept {
   inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_);
   out_.force = id_result_.force;
   if (plant_) {
-    plant_->reset(L0, reference_actuator_load(out_.force, out_.legs_command, config_.plant_hydraulics()));
+    plant_->reset(L0, reference_actuator_load(out_.force, out_.legs_command, config_.hydraulics));
     out_.plant = plant_->state();
     servo_.reset(L0, plant_->leg_length());
   }
@@ -214,10 +214,13 @@ void Engine::finish_tick() noexcept {
     // Servo on the measured lengths, then one plant period with the currents held.
     out_.valve_current = servo_.update(servo_reference, plant_->leg_length(), out_.force, supply_pressure_, dt);
     const LegVector velocity_before = plant_->leg_velocity();
-    LegVector load = reference_actuator_load(out_.force, out_.legs_command, config_.plant_hydraulics());
+    // The load on the pistons: the inverse dynamics, which carries the leg's upper part as the
+    // platform file describes it, minus the nominal piston's M·L̈ + B·L̇ (the plant adds its own,
+    // a [twin]'s included: a heavier twin piston is then felt as extra mass).
+    LegVector load = reference_actuator_load(out_.force, out_.legs_command, config_.hydraulics);
     PlantStatus ps;
     if (config_.servo.plant.load_model == LoadModel::Coupled) {
-      coupled_actuator_load(model_, out_.actual.pose, plant_->leg_velocity(), config_.plant_hydraulics(), coupled_data_,
+      coupled_actuator_load(model_, out_.actual.pose, plant_->leg_velocity(), config_.hydraulics, coupled_data_,
                             coupled_load_);
       ps = plant_->step(out_.valve_current, coupled_load_, supply_pressure_, dt);
     } else {

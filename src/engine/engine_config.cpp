@@ -70,7 +70,19 @@ EngineConfig load_engine_config(const fs::path& file) {
     scale("leakage_factor", t.leakage);
     scale("moving_mass_factor", t.moving_mass);
     scale("viscous_damping_factor", t.viscous_damping);
-    if (any) c.twin_hydraulics = t;
+    if (any) {
+      if (auto e = HydraulicParams::validate(t)) {
+        // Name the [twin] factor behind the bad scaled value.
+        std::string key = "valve_flow_factor";
+        if (e->key.find("bulk_modulus") != std::string::npos) key = "bulk_modulus_factor";
+        else if (e->key.find("leakage") != std::string::npos) key = "leakage_factor";
+        else if (e->key.find("moving_mass") != std::string::npos) key = "moving_mass_factor";
+        else if (e->key.find("damping") != std::string::npos) key = "viscous_damping_factor";
+        f.fail(f.line_of("twin", key), "[twin] " + key,
+               "gives the twin an invalid actuator: " + e->key + " " + e->message);
+      }
+      c.twin_hydraulics = t;
+    }
   }
   c.servo = load_servo_config(c.servo_file);
   c.washout = load_washout_params(c.cueing_file);

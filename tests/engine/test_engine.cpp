@@ -262,6 +262,18 @@ TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad fa
   }
   test::write_file(dir.path / "c.toml", shipped_text_with("[twin]\nvalve_gain_factor = 0.9\n"));
   CHECK_THROWS_WITH(load_engine_config(dir.path / "c.toml"), Catch::Contains("valve_gain_factor"));
+  // A factor inside (0, 10] whose product is no actuator: 60 000 bar of oil.
+  const std::string stiff = shipped_text_with("[twin]\nbulk_modulus_factor = 5.0\n");
+  test::write_file(dir.path / "d.toml", stiff);
+  try {
+    (void)load_engine_config(dir.path / "d.toml");
+    FAIL("no error");
+  } catch (const ConfigError& err) {
+    CHECK(err.file() == (dir.path / "d.toml").string());
+    CHECK(err.key() == "[twin] bulk_modulus_factor");
+    CHECK(err.line() == test::line_of(stiff, "bulk_modulus_factor"));
+    CHECK_THAT(err.what(), Catch::Contains("bulk_modulus_bar") && Catch::Contains("60000"));
+  }
 }
 
 TEST_CASE("engine: a [twin] of factors 1 runs exactly as no [twin]", "[engine][config]") {
@@ -280,7 +292,7 @@ TEST_CASE("engine: tracking on the thesis cases when the twin's actuators differ
   // weaker valve, 30 % softer oil, 50 % more leakage, 20 % more moving mass and twice the
   // damping. The 0.2 mm goal on the washout's real Case 1/2, and the feedforward still worth
   // a factor 5 over PID alone (which, with the weaker valve's lower loop gain, reaches
-  // 1.34 / 1.62 mm: at the thesis's figures, not below them).
+  // 1.34 / 1.63 mm: at the thesis's figures, not below them).
   test::TempDir dir;
   test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nvalve_flow_factor = 0.9\nbulk_modulus_factor = 0.7\n"
                                                           "leakage_factor = 1.5\nmoving_mass_factor = 1.2\n"
@@ -326,4 +338,18 @@ TEST_CASE("engine config: the cueing file's gravity must be the platform's", "[e
     CHECK(err.line() == test::line_of(cueing, "gravity_mps2 = 9.80"));
     CHECK_THAT(err.what(), Catch::Contains("is 9.8") && Catch::Contains("9.81"));
   }
+}
+
+TEST_CASE("engine: a heavier, more damped twin piston is felt by the servo", "[engine][servo]") {
+  // The load subtracts the nominal piston that the inverse dynamics carries; the plant
+  // integrates the twin's. (Subtracting the twin's own M·L̈ + B·L̇ cancelled the change: ×5
+  // both moved the error by 0.3 %.)
+  test::TempDir dir;
+  test::write_file(dir.path / "a.toml", shipped_text_with("[twin]\nmoving_mass_factor = 5.0\nviscous_damping_factor = 5.0\n"));
+  const CaseRun nominal = run_case(shipped(), 1);
+  const CaseRun heavy = run_case(load_engine_config(dir.path / "a.toml"), 1);
+  INFO("leg error with feedforward: nominal " << nominal.max_leg_error * 1e6 << " µm, twin piston ×5 "
+                                              << heavy.max_leg_error * 1e6 << " µm");
+  CHECK(heavy.max_leg_error > 5.0 * nominal.max_leg_error);
+  CHECK(heavy.max_leg_error < 0.2e-3);
 }
