@@ -32,6 +32,8 @@ report::ReplayInput input_for(const std::string& kind, const std::string& path, 
   report::ReplayInput in;
   in.source = path;
   in.name = fs::path(path).stem().string();
+  if (in.name.empty() || in.name.front() == '.')  // the stem names the report folder
+    throw ConfigError(path, 0, "", "the file's name \"" + in.name + "\" cannot name a report folder; rename the file");
   if (kind == "scenario") {
     const Scenario s = load_scenario(path);
     in.name = s.name;

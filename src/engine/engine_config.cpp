@@ -89,9 +89,15 @@ EngineConfig load_engine_config(const fs::path& file) {
   c.vehicle = load_vehicle_params(c.vehicle_file);
   if (std::abs(c.washout.gravity - c.platform.gravity) > 1e-9) {
     io::TomlFile cf(c.cueing_file);
-    cf.fail(cf.line_of("reference", "gravity_mps2"), "[reference] gravity_mps2",
+    // Not given in the cueing file (its 9.81 is a default): the platform's applies.
+    const bool given = cf.line_of("reference", "gravity_mps2") != cf.line_of("reference", "");
+    if (!given) {
+      c.washout.gravity = c.platform.gravity;
+    } else {
+      cf.fail(cf.line_of("reference", "gravity_mps2"), "[reference] gravity_mps2",
             "is " + detail::fmt(c.washout.gravity) + "; must equal the platform's [environment] gravity_mps2 = " +
                 detail::fmt(c.platform.gravity) + " (" + c.platform_file.string() + ")");
+    }
   }
   if (auto e = GuardParams::validate(c.guard, c.platform.limits)) {
     const auto dot = e->key.find('.');

@@ -1,5 +1,6 @@
 #include "motioncue/io/scenario_config.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -15,6 +16,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
   f.allow_tables({"scenario", "profile", "double_lane_change", "brake_to_stop"});
   auto sc = f.section("scenario", {"name", "description", "manoeuvre", "duration_s", "initial_speed_mps"});
   const std::string name = sc.string("name");
+  // The name becomes a report folder and file names: letters, digits, '_', '-', '.', not
+  // starting with '.' (no path, no "..", nothing hidden).
+  {
+    bool ok = !name.empty() && name.size() <= 100 && name.front() != '.';
+    for (char ch : name) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.');
+    if (!ok)
+      sc.fail("name", "is \"" + name + "\"; must be 1-100 letters, digits, '_', '-' or '.', not starting with '.' "
+                      "(it names the report folder)");
+  }
   const std::string description = sc.optional_string("description").value_or("");
   const std::string m = sc.choice("manoeuvre", {"profile", "double_lane_change", "brake_to_stop"});
   const double duration = sc.number("duration_s", {0.0, 24 * 3600.0, true, false});

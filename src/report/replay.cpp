@@ -45,6 +45,9 @@ const std::vector<std::string>& timeseries_columns() {
 
 namespace {
 
+// The list of the files a report wrote, in its folder (see ReplayRecorder::finish).
+constexpr const char* kManifest = ".motioncue-report";
+
 void write_header(std::FILE* f) {
   std::string h;
   for (const auto& c : timeseries_columns()) h += (h.empty() ? "" : ",") + c;
@@ -242,25 +245,31 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
     if (!err.empty()) std::fprintf(stderr, "motioncue: warning: figures not drawn: %s\n", err.c_str());
     fs::remove(d.tmp / "plotdata.csv");
   }
-  // Success: a previous report's files that this run did not make (its figures, when this
-  // one has --no-figures) would pose as this run's: remove them; then move every file into
-  // place. Only the replay's own file names are touched.
-  // Only in a folder that holds a replay report already (its summary.json is ours).
-  const bool earlier_report = [&] {
-    std::ifstream f(d.options.out_dir / "summary.json");
-    const std::string head((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    return head.find("\"ticks_by_status\"") != std::string::npos && head.find("\"real_time_factor\"") != std::string::npos;
-  }();
-  for (const auto& e : fs::directory_iterator(d.options.out_dir)) {
-    if (!earlier_report) break;
-    const std::string n = e.path().filename().string();
-    const bool ours = n == "summary.json" || n == "timeseries.csv" || n == "figures.gp" || n == "plotdata.csv" ||
-                      n == "hydraulics.png" || n == "perception.png" || (n.rfind("fig4_", 0) == 0 && e.path().extension() == ".png");
-    if (ours && e.is_regular_file() && !fs::exists(d.tmp / n)) fs::remove(e.path());
+  // Success. An earlier report in this folder lists its files in its manifest; those this
+  // run does not write (its figures, under --no-figures) would pose as this run's results
+  // and are removed. Only names that manifest lists are touched, never a user's own files.
+  const fs::path& out = d.options.out_dir;
+  for (const auto& e : fs::directory_iterator(d.tmp))  // checked before anything changes
+    if (fs::is_directory(out / e.path().filename()))
+      throw std::runtime_error((out / e.path().filename()).string() +
+                               " is a folder; the report's file of that name would replace it");
+  {
+    std::string names;
+    for (const auto& e : fs::directory_iterator(d.tmp)) names += e.path().filename().string() + "\n";
+    std::ofstream m(d.tmp / kManifest);
+    m << names;
+    if (!m) throw std::runtime_error("cannot write " + (d.tmp / kManifest).string());
+  }
+  {
+    std::ifstream m(out / kManifest);
+    for (std::string n; std::getline(m, n);) {
+      const bool plain = !n.empty() && n.find('/') == std::string::npos && n != "." && n != ".." && n != kManifest;
+      if (plain && !fs::exists(d.tmp / n) && fs::is_regular_file(out / n)) fs::remove(out / n);
+    }
   }
   for (const auto& e : fs::directory_iterator(d.tmp)) {
-    const fs::path dst = d.options.out_dir / e.path().filename();
-    fs::remove_all(dst);
+    const fs::path dst = out / e.path().filename();
+    fs::remove(dst);
     fs::rename(e.path(), dst);
   }
   fs::remove_all(d.tmp);

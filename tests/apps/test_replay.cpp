@@ -125,6 +125,11 @@ TEST_CASE("replay: a report folder reused without figures keeps no figure of the
                         dir.path)
               .status == 0);
   CHECK(test::read_file(dir.path / "mine" / "perception.png") == "my picture");
+  REQUIRE(motioncue_cli("replay --quiet --no-figures --plant off --scenario " + scenario("thesis_case1.toml") +
+                            " --out '" + (dir.path / "mine").string() + "'",
+                        dir.path)
+              .status == 0);  // a second report there: still only its own files replaced
+  CHECK(test::read_file(dir.path / "mine" / "perception.png") == "my picture");
 }
 
 TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay]") {
@@ -196,6 +201,8 @@ TEST_CASE("replay: bad input gets one clear message, a non-zero exit and no resu
   expect_failure(hdr + "0,0,0,0,0,0,0\n1,nan,0,0,0,0,0\n", ".csv", {"ax_mps2", "row 2", "finite"});
   expect_failure("", ".csv", {"empty"});
   expect_failure(hdr + "0,0,0,0,0,0,0\n1,0,0,0,0,0\n", ".csv", {"cells"});
+  expect_failure("[scenario]\nname = \"x/../..\"\nmanoeuvre = \"brake_to_stop\"\nduration_s = 5.0\ninitial_speed_mps = 10.0\n",
+                 ".toml", {"name", "x/../..", ":2", "report folder"});
   expect_failure("[scenario]\nname = \"x\"\nmanoeuvre = \"drift\"\nduration_s = 5.0\ninitial_speed_mps = 10.0\n", ".toml",
                  {"manoeuvre", "drift", "double_lane_change", ":3"});
   expect_failure("[scenario]\nname = \"x\"\nmanoeuvre = \"profile\"\nduration_s = 5.0\ninitial_speed_mps = 10.0\n"
