@@ -13,6 +13,17 @@ using namespace motioncue;
 namespace {
 EngineConfig shipped() { return load_engine_config(test::config_dir() / "motioncue.toml"); }
 
+// The ConfigError that loading the engine file `f` must raise.
+ConfigError engine_config_error(const std::filesystem::path& f) {
+  try {
+    (void)load_engine_config(f);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  FAIL("no ConfigError from " << f);
+  throw;  // unreachable: FAIL throws
+}
+
 struct CaseRun {
   double max_leg_error = 0, max_pos_error = 0, max_angle_error = 0;
   double surge_max = 0, pitch_min = 0, late_pos = 0;
@@ -208,10 +219,8 @@ TEST_CASE("engine config: a missing file is named with its key and line", "[engi
   text.replace(text.find("\"servo/default.toml\""), 20, "\"servo/nope.toml\"");
   test::TempDir dir;
   test::write_file(dir.path / "m.toml", text);
-  try {
-    (void)load_engine_config(dir.path / "m.toml");
-    FAIL("no error");
-  } catch (const ConfigError& err) {
+  {
+    const ConfigError err = engine_config_error(dir.path / "m.toml");
     CHECK(err.key() == "[files] servo");
     CHECK(err.line() == test::line_of(text, "servo = "));
     CHECK_THAT(err.what(), Catch::Contains("nope.toml"));
@@ -253,10 +262,8 @@ TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad fa
 
   const std::string bad = shipped_text_with("[twin]\nleakage_factor = 0.0\n");
   test::write_file(dir.path / "b.toml", bad);
-  try {
-    (void)load_engine_config(dir.path / "b.toml");
-    FAIL("no error");
-  } catch (const ConfigError& err) {
+  {
+    const ConfigError err = engine_config_error(dir.path / "b.toml");
     CHECK(err.line() == test::line_of(bad, "leakage_factor"));
     CHECK_THAT(err.what(), Catch::Contains("leakage_factor") && Catch::Contains("b.toml"));
   }
@@ -265,10 +272,8 @@ TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad fa
   // A factor inside (0, 10] whose product is no actuator: 60 000 bar of oil.
   const std::string stiff = shipped_text_with("[twin]\nbulk_modulus_factor = 5.0\n");
   test::write_file(dir.path / "d.toml", stiff);
-  try {
-    (void)load_engine_config(dir.path / "d.toml");
-    FAIL("no error");
-  } catch (const ConfigError& err) {
+  {
+    const ConfigError err = engine_config_error(dir.path / "d.toml");
     CHECK(err.file() == (dir.path / "d.toml").string());
     CHECK(err.key() == "[twin] bulk_modulus_factor");
     CHECK(err.line() == test::line_of(stiff, "bulk_modulus_factor"));
@@ -329,10 +334,8 @@ TEST_CASE("engine config: the cueing file's gravity must be the platform's", "[e
   const std::string from = "\"" + (test::config_dir() / "cueing/default.toml").string() + "\"";
   text.replace(text.find(from), from.size(), "\"" + (dir.path / "cueing.toml").string() + "\"");
   test::write_file(dir.path / "m.toml", text);
-  try {
-    (void)load_engine_config(dir.path / "m.toml");
-    FAIL("no error");
-  } catch (const ConfigError& err) {
+  {
+    const ConfigError err = engine_config_error(dir.path / "m.toml");
     CHECK(err.file() == (dir.path / "cueing.toml").string());
     CHECK(err.key() == "[reference] gravity_mps2");
     CHECK(err.line() == test::line_of(cueing, "gravity_mps2 = 9.80"));
