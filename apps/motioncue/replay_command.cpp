@@ -88,6 +88,16 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   return same ? 0 : 3;
 }
 
+// The report folder of configuration k in a comparison: its file's stem, or, where two
+// configurations share a stem (a/motioncue.toml, b/motioncue.toml), "<folder>_<stem>".
+std::string config_folder(const std::vector<EngineConfig>& configs, std::size_t k) {
+  const fs::path& f = configs[k].file;
+  for (std::size_t i = 0; i < configs.size(); ++i)
+    if (i != k && configs[i].file.stem() == f.stem())
+      return fs::absolute(f).parent_path().filename().string() + "_" + f.stem().string();
+  return f.stem().string();
+}
+
 int run(const ReplayArgs& a) {
   // An LCM log replays the daemon itself (its motion-base states and cue gains included).
   if (!a.lcm_logs.empty()) {
@@ -117,7 +127,7 @@ int run(const ReplayArgs& a) {
     for (const auto& [kind, path] : drives) jobs.push_back({k, path, input_for(kind, path, configs[k]), {}});
   for (Job& j : jobs) {
     j.dir = fs::path(a.out);
-    if (configs.size() > 1) j.dir /= configs[j.config].file.stem();
+    if (configs.size() > 1) j.dir /= config_folder(configs, j.config);
     if (drives.size() > 1) j.dir /= j.input.name;
   }
   for (std::size_t i = 0; i < jobs.size(); ++i)

@@ -298,6 +298,24 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
         test::read_file(dir.path / "one" / "timeseries.csv"));
   CHECK(test::read_file(dir.path / "cmp" / "motioncue" / "hard_brake" / "timeseries.csv") !=
         test::read_file(dir.path / "one" / "timeseries.csv"));
+  // Two configurations of the same file name (a/motioncue.toml, b/motioncue.toml): a folder each.
+  std::string engine = test::read_file(test::config_dir() / "motioncue.toml");
+  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml", "servo/default.toml"}) {
+    const std::string q = std::string("\"") + f + "\"";
+    engine.replace(engine.find(q), q.size(), "\"" + (test::config_dir() / f).string() + "\"");
+  }
+  for (const char* d : {"a", "b"}) {
+    fs::create_directories(dir.path / d);
+    test::write_file(dir.path / d / "motioncue.toml", engine);
+  }
+  const Run same = motioncue_cli("replay --quiet --no-figures --plant off --config '" + (dir.path / "a/motioncue.toml").string() +
+                                     "' --config '" + (dir.path / "b/motioncue.toml").string() + "' --scenario " +
+                                     scenario("hard_brake.toml") + " --out '" + (dir.path / "same").string() + "'",
+                                 dir.path);
+  INFO(same.err);
+  REQUIRE(same.status == 0);
+  CHECK(fs::exists(dir.path / "same" / "a_motioncue" / "summary.json"));
+  CHECK(fs::exists(dir.path / "same" / "b_motioncue" / "summary.json"));
   // An existing file as the report folder is refused, naming --out, before anything runs.
   test::write_file(dir.path / "afile", "x");
   const Run bad = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --out '" +
