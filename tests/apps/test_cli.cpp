@@ -11,23 +11,10 @@
 using namespace motioncue;
 
 namespace {
-struct Run {
-  int status;
-  std::string out;
-};
-// Runs the CLI with `args`, feeding `input` on stdin; stderr goes to `err_file`.
+using Run = test::CommandRun;
+// Runs the CLI with `args`, feeding `input` on stdin.
 Run run(const std::string& args, const std::string& input, const std::filesystem::path& dir) {
-  test::write_file(dir / "in.csv", input);
-  const std::string cmd = std::string("'") + MOTIONCUE_CLI + "' " + args + " < '" + (dir / "in.csv").string() +
-                          "' 2> '" + (dir / "err.txt").string() + "'";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  return test::run_command(std::string("'") + MOTIONCUE_CLI + "' " + args, dir, input);
 }
 constexpr const char* kPose[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
 CsvTable table(const std::string& s) {
@@ -82,12 +69,11 @@ TEST_CASE("cli: a malformed row names row and column and exits non-zero", "[cli]
   const Run r = run("platform ik", "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n0,0,0,0,0,0\n0,0,oops,0,0,0\n", dir.path);
   CHECK(r.status != 0);
   CHECK(r.out.empty());  // nothing half-written on stdout
-  const std::string err = test::read_file(dir.path / "err.txt");
-  CHECK_THAT(err, Catch::Contains("row 2") && Catch::Contains("z_m") && Catch::Contains("oops") &&
+  CHECK_THAT(r.err, Catch::Contains("row 2") && Catch::Contains("z_m") && Catch::Contains("oops") &&
                       Catch::Contains(":3"));
   const Run m = run("platform fk", "leg1_length_m\n1.5\n", dir.path);
   CHECK(m.status != 0);
-  CHECK_THAT(test::read_file(dir.path / "err.txt"), Catch::Contains("leg2_length_m"));
+  CHECK_THAT(m.err, Catch::Contains("leg2_length_m"));
 }
 
 TEST_CASE("cli: a bad platform file is refused with its line", "[cli]") {
@@ -97,7 +83,7 @@ TEST_CASE("cli: a bad platform file is refused with its line", "[cli]") {
   test::write_file(dir.path / "p.toml", text);
   const Run r = run("platform ik --platform '" + (dir.path / "p.toml").string() + "'", "x_m\n", dir.path);
   CHECK(r.status == 2);
-  CHECK_THAT(test::read_file(dir.path / "err.txt"), Catch::Contains("p.toml:") && Catch::Contains("mass_kg"));
+  CHECK_THAT(r.err, Catch::Contains("p.toml:") && Catch::Contains("mass_kg"));
 }
 
 TEST_CASE("cli: platform workspace writes slices and figures", "[cli]") {
@@ -154,7 +140,7 @@ TEST_CASE("cli: fk and id flag poses outside the workspace; ik refuses an absurd
   const auto f = table(fk.out);
   CHECK(f.number(0, f.require("in_workspace")) == 0.0);
   CHECK_THAT(std::string(f.cell(0, f.require("limiting"))), Catch::StartsWith("leg_length_min"));
-  CHECK_THAT(test::read_file(dir.path / "err.txt"), Catch::Contains("outside the workspace"));
+  CHECK_THAT(fk.err, Catch::Contains("outside the workspace"));
   const std::string id_in =
       "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,xdot_mps,ydot_mps,zdot_mps,wx_radps,wy_radps,wz_radps,"
       "xddot_mps2,yddot_mps2,zddot_mps2,wxdot_radps2,wydot_radps2,wzdot_radps2\n"
@@ -165,6 +151,6 @@ TEST_CASE("cli: fk and id flag poses outside the workspace; ik refuses an absurd
   const Run ik = run("platform ik", "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n0,0,0,0,0,0\n0,0,1e308,0,0,0\n", dir.path);
   CHECK(ik.status == 2);
   CHECK(ik.out.empty());
-  CHECK_THAT(test::read_file(dir.path / "err.txt"),
+  CHECK_THAT(ik.err,
              Catch::Contains("row 2") && Catch::Contains("z_m") && Catch::Contains("1e+308") && Catch::Contains("10 m"));
 }

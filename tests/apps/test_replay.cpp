@@ -14,20 +14,9 @@ using namespace motioncue;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int status;
-  std::string out, err;
-};
+using Run = test::CommandRun;
 Run motioncue_cli(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string("'") + MOTIONCUE_CLI + "' " + args + " 2> '" + (dir / "stderr.txt").string() + "'";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, test::read_file(dir / "stderr.txt")};
+  return test::run_command(std::string("'") + MOTIONCUE_CLI + "' " + args, dir);
 }
 std::string scenario(const char* name) { return "'" + (test::config_dir() / "scenarios" / name).string() + "'"; }
 
@@ -247,12 +236,9 @@ TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series
   REQUIRE(platform.find(from) != std::string::npos);
   platform.replace(platform.find(from), from.size(), "pump_flow_max_Lpm = 1.0");
   test::write_file(dir.path / "platform.toml", platform);
-  std::string engine = test::read_file(test::config_dir() / "motioncue.toml");
-  for (const char* f : {"cueing/default.toml", "vehicles/passenger_car.toml", "servo/default.toml"}) {
-    const std::string q = std::string("\"") + f + "\"";
-    engine.replace(engine.find(q), q.size(), "\"" + (test::config_dir() / f).string() + "\"");
-  }
-  engine.replace(engine.find("\"platforms/default.toml\""), 24, "\"" + (dir.path / "platform.toml").string() + "\"");
+  std::string engine = test::shipped_engine_text();
+  const std::string shipped_platform = "\"" + (test::config_dir() / "platforms/default.toml").string() + "\"";
+  engine.replace(engine.find(shipped_platform), shipped_platform.size(), "\"" + (dir.path / "platform.toml").string() + "\"");
   test::write_file(dir.path / "m.toml", engine);
   const Run r = motioncue_cli("replay --no-figures --config '" + (dir.path / "m.toml").string() + "' --scenario " +
                                   scenario("thesis_case1.toml") + " --out '" + (dir.path / "r").string() + "'",
@@ -299,11 +285,7 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
   CHECK(test::read_file(dir.path / "cmp" / "motioncue" / "hard_brake" / "timeseries.csv") !=
         test::read_file(dir.path / "one" / "timeseries.csv"));
   // Two configurations of the same file name (a/motioncue.toml, b/motioncue.toml): a folder each.
-  std::string engine = test::read_file(test::config_dir() / "motioncue.toml");
-  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml", "servo/default.toml"}) {
-    const std::string q = std::string("\"") + f + "\"";
-    engine.replace(engine.find(q), q.size(), "\"" + (test::config_dir() / f).string() + "\"");
-  }
+  const std::string engine = test::shipped_engine_text();
   for (const char* d : {"a", "b"}) {
     fs::create_directories(dir.path / d);
     test::write_file(dir.path / d / "motioncue.toml", engine);

@@ -211,12 +211,9 @@ TEST_CASE("engine: a supply-pressure collapse is reported and stays bounded", "[
 }
 
 TEST_CASE("engine config: a missing file is named with its key and line", "[engine][config]") {
-  std::string text = test::read_file(test::config_dir() / "motioncue.toml");
-  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml"}) {
-    const auto pos = text.find(std::string("\"") + f + "\"");
-    text.replace(pos, std::strlen(f) + 2, "\"" + (test::config_dir() / f).string() + "\"");
-  }
-  text.replace(text.find("\"servo/default.toml\""), 20, "\"servo/nope.toml\"");
+  std::string text = test::shipped_engine_text();
+  const std::string servo = "\"" + (test::config_dir() / "servo/default.toml").string() + "\"";
+  text.replace(text.find(servo), servo.size(), "\"servo/nope.toml\"");
   test::TempDir dir;
   test::write_file(dir.path / "m.toml", text);
   {
@@ -230,16 +227,7 @@ TEST_CASE("engine config: a missing file is named with its key and line", "[engi
 namespace {
 // The shipped engine file with absolute paths to the shipped files (so a copy in a temp
 // folder loads) and `extra` appended.
-std::string shipped_text_with(const std::string& extra) {
-  std::string text = test::read_file(test::config_dir() / "motioncue.toml");
-  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml",
-                        "servo/default.toml"}) {
-    const auto pos = text.find(std::string("\"") + f + "\"");
-    REQUIRE(pos != std::string::npos);
-    text.replace(pos, std::strlen(f) + 2, "\"" + (test::config_dir() / f).string() + "\"");
-  }
-  return text + "\n" + extra;
-}
+std::string shipped_text_with(const std::string& extra) { return test::shipped_engine_text() + "\n" + extra; }
 }  // namespace
 
 TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad factor is named", "[engine][config]") {

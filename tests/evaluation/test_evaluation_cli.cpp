@@ -13,20 +13,9 @@ using namespace motioncue;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int status;
-  std::string out, err;
-};
+using Run = test::CommandRun;
 Run motioncue_cli(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string("'") + MOTIONCUE_CLI + "' " + args + " 2> '" + (dir / "stderr.txt").string() + "'";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, test::read_file(dir / "stderr.txt")};
+  return test::run_command(std::string("'") + MOTIONCUE_CLI + "' " + args, dir);
 }
 CsvTable csv(const fs::path& file) {
   std::ifstream in(file);

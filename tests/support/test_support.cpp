@@ -2,10 +2,14 @@
 
 #include <unistd.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "motioncue/io/platform_config.hpp"
 #include "motioncue/kinematics/workspace.hpp"
@@ -156,6 +160,33 @@ std::string read_file(const std::filesystem::path& p) {
 void write_file(const std::filesystem::path& p, const std::string& text) {
   std::ofstream f(p);
   f << text;
+}
+
+CommandRun run_command(const std::string& command, const std::filesystem::path& dir, const std::string& input) {
+  write_file(dir / "stdin.txt", input);
+  const std::string cmd = command + " < '" + (dir / "stdin.txt").string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run: " + cmd);
+  CommandRun r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = read_file(dir / "stderr.txt");
+  return r;
+}
+
+std::string shipped_engine_text() {
+  std::string text = read_file(config_dir() / "motioncue.toml");
+  for (const char* f : {"platforms/default.toml", "cueing/default.toml", "vehicles/passenger_car.toml",
+                        "servo/default.toml"}) {
+    const std::string q = std::string("\"") + f + "\"";
+    const auto pos = text.find(q);
+    if (pos == std::string::npos) throw std::runtime_error(std::string("motioncue.toml does not name ") + f);
+    text.replace(pos, q.size(), "\"" + (config_dir() / f).string() + "\"");
+  }
+  return text;
 }
 
 int line_of(const std::string& text, const std::string& needle) {

@@ -48,6 +48,19 @@ struct TempDir {
 
 std::string read_file(const std::filesystem::path& p);
 void write_file(const std::filesystem::path& p, const std::string& text);
+
+/// A finished command: exit status (−1 when it did not exit normally), stdout, stderr.
+struct CommandRun {
+  int status = -1;
+  std::string out, err;
+};
+/// Runs `command` through the shell with `input` on stdin; `dir` holds the stdin and
+/// stderr files (stdin.txt, stderr.txt). Throws std::runtime_error if it cannot start.
+CommandRun run_command(const std::string& command, const std::filesystem::path& dir, const std::string& input = "");
+
+/// config/motioncue.toml with its file paths made absolute, so that a copy of it (with
+/// changes) loads from any folder.
+std::string shipped_engine_text();
 /// 1-based line of the first occurrence of `needle` in `text` (0 if absent).
 int line_of(const std::string& text, const std::string& needle);
 
