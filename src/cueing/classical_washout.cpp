@@ -194,19 +194,10 @@ WashoutStatus ClassicalWashout::step(const HeadMotion& raw, WashoutOutput& out) 
     w1(k) = scale_and_limit(in.w_H(k), p_.rotational[std::size_t(k)].scaling);
   }
 
-  // The simulator attitude of the previous step (avoids an algebraic loop; one step old).
-  const Matrix3 R_IS = out_.platform.pose.R_BP;
+  // The angular channels first: only T_s needs the previous step's attitude (it closes an
+  // algebraic loop through the Euler rates); the translational channel then rotates with
+  // this step's attitude.
   const Vector3 rpy_prev = out_.rpy;
-
-  // High-pass specific-force channel (eq. 3.5): into the inertial frame, HP, ∫∫.
-  Vector3 a_in = R_IS * f1;
-  if (p_.translational_frame == TranslationalFrame::ReidNahon) a_in += R_IS * f_rest - f_rest;
-  for (int k = 0; k < 3; ++k) {
-    const auto& y = hp_trans_[std::size_t(k)].step(a_in(k));
-    out.p_head(k) = y(0);
-    out.v_head(k) = y(1);
-    out.a_head(k) = y(2);
-  }
 
   // High-pass angular-rate channel: Euler rates T_s·ω₁, HP, ∫.
   const Vector3 euler_rate_in = body_rate_to_euler_rate(rpy_prev.x(), rpy_prev.y()) * w1;
@@ -245,9 +236,21 @@ WashoutStatus ClassicalWashout::step(const HeadMotion& raw, WashoutOutput& out) 
   out.f_scaled = f1;
   out.w_scaled = w1;
 
-  // From the head point to the {P} origin: p_Po = p_H − R·h, with h the head in {P}.
+  // High-pass specific-force channel (eq. 3.5): into the inertial frame with this step's
+  // simulator attitude, HP, ∫∫.
   PlatformMotion& pm = out.platform;
   pm.pose.R_BP = rotation_from_rpy(out.rpy);
+  const Matrix3& R_IS = pm.pose.R_BP;
+  Vector3 a_in = R_IS * f1;
+  if (p_.translational_frame == TranslationalFrame::ReidNahon) a_in += R_IS * f_rest - f_rest;
+  for (int k = 0; k < 3; ++k) {
+    const auto& y = hp_trans_[std::size_t(k)].step(a_in(k));
+    out.p_head(k) = y(0);
+    out.v_head(k) = y(1);
+    out.a_head(k) = y(2);
+  }
+
+  // From the head point to the {P} origin: p_Po = p_H − R·h, with h the head in {P}.
   const Vector3 w = angular_velocity_from_euler(out.rpy, out.rpy_dot);
   const Vector3 al = angular_acceleration_from_euler(out.rpy, out.rpy_dot, out.rpy_ddot);
   const Vector3 Rh = pm.pose.R_BP * p_.p_PoH_P;

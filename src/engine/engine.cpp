@@ -62,6 +62,7 @@ void Engine::reset_at(const LegVector& lengths) noexcept {
   have_last_ = false;
   derived_dw_.setZero();
   guard_ticks_ = 0;
+  command_from_legs_ticks_ = 0;
   capacity_.reset();
   out_ = EngineOutput{};
   out_.legs_command.length = out_.legs_desired.length = L0;
@@ -81,15 +82,20 @@ void Engine::restart_cueing() noexcept { washout_.reset(); }
 
 void Engine::commanded_motion() noexcept {
   const LegState& cmd = out_.legs_command;
-  // Not limiting, the guard tracks the request to ~1e-7 m; 1 µm and 0.1 mm/s keep the
-  // decision from flickering on that residual.
+  // Not limiting, the guard follows a request its legs are on exactly (to rounding); after
+  // a guard action its error decays at the tracking frequency. 1e-9 m and 1e-7 m/s: below
+  // anything a leg or the FK can resolve, far above the rounding of the guard's law.
   const bool follows = cueing_ && !guard_.active() &&
-                       (cmd.length - out_.legs_desired.length).cwiseAbs().maxCoeff() < 1e-6 &&
-                       (cmd.velocity - out_.legs_desired.velocity).cwiseAbs().maxCoeff() < 1e-4;
+                       (cmd.length - out_.legs_desired.length).cwiseAbs().maxCoeff() < 1e-9 &&
+                       (cmd.velocity - out_.legs_desired.velocity).cwiseAbs().maxCoeff() < 1e-7;
   if (follows) {  // the command is the washout's request: use its exact motion
     out_.command = out_.washout.platform;
     fk_command_fresh_ = false;
     return;
+  }
+  if (cueing_) {
+    out_.status.flags |= kEngineCommandFromLegs;
+    ++command_from_legs_ticks_;
   }
   // The guard changed the legs: the commanded pose is the FK of the guarded lengths.
   if (!fk_command_fresh_) fk_command_.reset(out_.command.pose);
@@ -188,12 +194,12 @@ void Engine::finish_tick() noexcept {
   const double dt = config_.dt;
   const double g = config_.washout.gravity;
   // The servo's reference is the commanded state at the start of the coming period (the
-  // last command) with this period's acceleration, which the guard holds constant over the
-  // tick: its velocity feedforward A·(L̇ + L̈·dt/2) is then exactly the mean flow the legs
-  // need, and its error compares lengths at the same instant (no one-tick lead).
+  // last command) with the guard's mean acceleration over this period: its velocity
+  // feedforward A·(L̇ + L̈·dt/2) is then exactly the mean flow the legs need, and its error
+  // compares lengths at the same instant (no one-tick lead).
   LegState servo_reference = out_.legs_command;
   out_.legs_command = guard_.step(out_.legs_desired);
-  servo_reference.acceleration = out_.legs_command.acceleration;
+  servo_reference.acceleration = guard_.mean_acceleration();
   if (guard_.active()) {
     ++guard_ticks_;
     raise(out_.status, EngineCode::GuardActive, kEngineGuardActive);

@@ -305,8 +305,10 @@ std::complex<double> omct_linear_response(const ClassicalWashout& w, const OmctT
   const WashoutParams& p = w.params();
   const double g = p.gravity, G = options.rotation_tilts_gravity ? g : 0.0;
   const cd jw(0.0, omega);
-  // Head acceleration per unit specific-force deviation (translational channel, output 2).
-  const auto T = [&](int a) { return p.translational[std::size_t(a)].scaling.gain * w.translational_filter(a).response(2, omega); };
+  // The translational channel's acceleration output (2) per unit input, and per unit
+  // specific-force deviation (with the scaling gain).
+  const auto Tf = [&](int a) { return w.translational_filter(a).response(2, omega); };
+  const auto T = [&](int a) { return p.translational[std::size_t(a)].scaling.gain * Tf(a); };
   // Simulator Euler angle per unit vehicle angle: the channel integrates the Euler rate,
   // whose samples are jω times the angle's.
   const auto R = [&](int a) { return p.rotational[std::size_t(a)].scaling.gain * w.rotational_filter(a).response(0, omega) * jw; };
@@ -326,12 +328,18 @@ std::complex<double> omct_linear_response(const ClassicalWashout& w, const OmctT
     case OmctAxis::Sway: df[1] = 1.0; break;
     case OmctAxis::Heave: df[2] = 1.0; break;
   }
-  // The simulator, linearised about neutral: head acceleration, attitude (HP + tilt),
+  // The simulator, linearised about neutral: attitude (HP + tilt), head acceleration,
   // specific force f = Rᵀ(a + g ẑ) ≈ (a_x − g θ, a_y + g φ, a_z + g).
-  const cd a[3] = {T(0) * df[0], T(1) * df[1], T(2) * df[2]};
   const cd roll = R(0) * ang[0] + LS(1) * df[1] / g;
   const cd pitch = R(1) * ang[1] - LS(0) * df[0] / g;
   const cd yaw = R(2) * ang[2];
+  // The translational channel's input is R_IS·f₁, plus R_IS·g ẑ − g ẑ ≈ g (θ, −φ, 0) in
+  // Reid & Nahon's frame (with this step's attitude, so no delay between the channels).
+  cd a[3] = {T(0) * df[0], T(1) * df[1], T(2) * df[2]};
+  if (p.translational_frame == TranslationalFrame::ReidNahon) {
+    a[0] += Tf(0) * g * pitch;
+    a[1] -= Tf(1) * g * roll;
+  }
   cd H = 0.0;
   switch (test.output) {
     case OmctAxis::Roll: H = roll; break;

@@ -226,6 +226,7 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   const auto& lim = engine.platform().limits();
   s.duration_s = double(s.ticks) * d.config.dt;
   s.guard_active_s = double(engine.guard_active_ticks()) * d.config.dt;
+  s.command_from_legs_ticks = engine.command_from_legs_ticks();
   s.wall_time_s = d.engine_seconds;
   s.real_time_factor = d.engine_seconds > 0 ? s.duration_s / d.engine_seconds : 0.0;
   s.run_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - d.started).count();

@@ -26,6 +26,7 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   j.key("max_leg_force_N").value(s.max_leg_force_N);
   j.key("peak_hydraulic_power_W").value(s.peak_hydraulic_power_W);
   j.key("guard_active_s").value(s.guard_active_s);
+  j.key("command_from_legs_ticks").value(s.command_from_legs_ticks);
   j.key("real_time_factor").value(s.real_time_factor);
   j.key("engine_wall_time_s").value(s.wall_time_s);
   j.key("run_real_time_factor").value(s.run_real_time_factor);

@@ -344,3 +344,67 @@ TEST_CASE("engine: a heavier, more damped twin piston is felt by the servo", "[e
   CHECK(heavy.max_leg_error > 5.0 * nominal.max_leg_error);
   CHECK(heavy.max_leg_error < 0.2e-3);
 }
+
+TEST_CASE("engine: with a stiff onset at 40 rad/s tracking the guard's legs follow the washout to 1e-7 m", "[engine][guard]") {
+  // Case 1's acceleration with its steps rounded over 20 ms instead of 0.2 s: the leg jerk
+  // reaches ~70 m/s³. A guard that holds the end-of-tick acceleration over the tick lags
+  // such a request by ~j·dt/(2ω²) (22 µm): the engine then commanded the FK of the guard's
+  // legs, a different motion, on 835 of 20 000 ticks without saying so. Every tick must
+  // follow the request, and every tick must command the washout's own motion.
+  EngineConfig c = shipped();
+  c.plant_enabled = false;
+  REQUIRE(c.guard.tracking_frequency == 40.0);
+  Engine e(c);
+  const SmoothProfile a_x({{0, 0}, {1, 0}, {1, 5}, {5, 5}, {6, 0}}, 0.02);
+  HalfCar car(c.vehicle.half_car, c.dt);
+  car.reset(10.0);
+  double worst_leg = 0.0, worst_jerk = 0.0, prev_a = 0.0;
+  long from_legs = 0, guard = 0;
+  for (int i = 1; i <= 20000; ++i) {
+    const EngineStatus s = e.step(car.step(a_x.value(i * c.dt), 0.0));
+    const EngineOutput& o = e.output();
+    worst_leg = std::max(worst_leg, (o.legs_command.length - o.legs_desired.length).cwiseAbs().maxCoeff());
+    if (i > 1) worst_jerk = std::max(worst_jerk, std::abs(o.legs_desired.acceleration[0] - prev_a) / c.dt);
+    prev_a = o.legs_desired.acceleration[0];
+    from_legs += (s.flags & kEngineCommandFromLegs) != 0;
+    guard += (s.flags & kEngineGuardActive) != 0;
+  }
+  INFO("largest leg deviation " << worst_leg << " m, leg jerk up to " << worst_jerk << " m/s³, " << from_legs
+                                << " ticks commanded from the guard's legs, " << guard << " guard ticks");
+  CHECK(worst_jerk > 20.0);  // the onset is stiff
+  CHECK(guard == 0);
+  CHECK(worst_leg <= 1e-7);
+  CHECK(from_legs == 0);
+  CHECK(e.command_from_legs_ticks() == 0);
+}
+
+TEST_CASE("engine: after a guard action the FK-commanded ticks are flagged and counted, not called guard ticks", "[engine][guard]") {
+  // A step the legs cannot follow: the guard limits them (guard_active), then its error
+  // decays at the tracking frequency while the engine commands the FK of its legs
+  // (kEngineCommandFromLegs on those ticks too), and then the washout's motion again.
+  EngineConfig c = shipped();
+  c.plant_enabled = false;
+  Engine e(c);
+  VehicleState v;
+  long guard = 0, from_legs = 0, from_legs_not_guard = 0, last_from_legs = 0;
+  for (int i = 1; i <= 4000; ++i) {
+    v.time = i * c.dt;
+    // A square wave of ±20 m/s² in surge, sway and heave at 10 Hz for half a second.
+    const double a = i >= 100 && i < 600 ? ((i / 50) % 2 ? 20.0 : -20.0) : 0.0;
+    v.a_IVo_V = Vector3(a, a, a);
+    const EngineStatus s = e.step(v);
+    const bool g = (s.flags & kEngineGuardActive) != 0, l = (s.flags & kEngineCommandFromLegs) != 0;
+    guard += g;
+    from_legs += l;
+    from_legs_not_guard += l && !g;
+    if (l) last_from_legs = i;
+  }
+  INFO(guard << " guard ticks, " << from_legs << " FK-commanded ticks (" << from_legs_not_guard
+             << " without a guard action), the last at tick " << last_from_legs);
+  CHECK(guard > 0);
+  CHECK(from_legs >= guard);
+  CHECK(from_legs_not_guard > 0);
+  CHECK(e.command_from_legs_ticks() == from_legs);
+  CHECK(last_from_legs < 3000);  // the guard's error has decayed: the washout's motion again
+  CHECK((e.output().legs_command.length - e.output().legs_desired.length).cwiseAbs().maxCoeff() < 1e-9);
+}

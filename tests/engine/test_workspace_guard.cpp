@@ -106,7 +106,33 @@ TEST_CASE("guard: a feasible request is followed exactly enough", "[guard]") {
     CHECK_FALSE((i > 500 && guard.active()));
   }
   INFO("worst tracking error " << worst << " m");
-  CHECK(worst < 1e-6);  // one acceleration held per tick against a request with jerk: ~1e-7 m
+  CHECK(worst < 1e-9);  // the tracking law integrated exactly over the tick: rounding only
+}
+
+TEST_CASE("guard: a request with large jerk is followed on every tick, not one tick behind", "[guard]") {
+  // A leg request with jerk 200 m/s³ (a stiff onset): holding the end-of-tick acceleration
+  // over the tick would leave the command j·dt/(2ω²) ≈ 60 µm behind at 40 rad/s.
+  const auto& m = test::default_platform();
+  WorkspaceGuard guard(m.limits(), GuardParams{}, kDt);
+  guard.reset(m.neutral_lengths());
+  const double j = 200.0, T = 0.03;  // jerk for 30 ms (to 6 m/s²), then constant acceleration
+  double worst = 0.0;
+  for (int i = 1; i <= 90; ++i) {  // to 0.45 m/s, below v_max
+    const double t = i * kDt, tau = std::min(t, T), r = std::max(0.0, t - T);
+    LegState d;
+    const double a = j * tau;
+    const double v = 0.5 * j * tau * tau + j * T * r;
+    const double L = j * tau * tau * tau / 6.0 + 0.5 * j * T * T * r + 0.5 * j * T * r * r;
+    d.length = m.neutral_lengths().array() + L;
+    d.velocity.setConstant(v);
+    d.acceleration.setConstant(a);
+    const LegState& c = guard.step(d);
+    REQUIRE_FALSE(guard.active());
+    worst = std::max(worst, (c.length - d.length).cwiseAbs().maxCoeff());
+    REQUIRE(c.acceleration.cwiseAbs().maxCoeff() <= m.limits().leg_acceleration_max);
+  }
+  INFO("worst tracking error " << worst << " m");
+  CHECK(worst < 1e-9);
 }
 
 TEST_CASE("guard: running into a stroke end slows the leg smoothly", "[guard]") {

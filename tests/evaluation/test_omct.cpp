@@ -31,8 +31,7 @@ Deviation deviation(std::complex<double> measured, std::complex<double> expected
 // exact discrete response of the linear filters, no limit touched, steady. (Measured 0.05 %
 // and 0.03°; 0.2° catches the half tick of acceleration lag, 0.45° at 15.85 rad/s, that the
 // engine once had when it fell back to the FK of the guard's legs.)
-void check_against_linear_filters(const char* file, const OmctOptions& opt) {
-  const EngineConfig c = engine_config(file, false);
+void check_against_linear_filters(const std::string& file, const EngineConfig& c, const OmctOptions& opt) {
   const ClassicalWashout washout(omct_engine_config(c).washout, c.dt);
   const std::vector<OmctPoint> pts = run_omct(c, omct_tests(), opt, 1);
   REQUIRE(pts.size() == omct_tests().size() * kOmctFrequencies);
@@ -51,6 +50,10 @@ void check_against_linear_filters(const char* file, const OmctOptions& opt) {
   }
   WARN(file << ": worst cueing-chain deviation from the exact discrete response: gain " << worst.gain * 100
             << " %, phase " << worst.phase_deg << "°");
+}
+
+void check_against_linear_filters(const char* file, const OmctOptions& opt) {
+  check_against_linear_filters(file, engine_config(file, false), opt);
 }
 
 }  // namespace
@@ -88,6 +91,33 @@ TEST_CASE("OMCT: conservative tuning, cueing chain within 0.5 % and 0.2° of its
 
 TEST_CASE("OMCT: aggressive tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
   check_against_linear_filters("motioncue_aggressive.toml", OmctOptions::short_run());
+}
+
+TEST_CASE("OMCT: Reid & Nahon's translational frame, cueing chain within 0.5 % and 0.2° of its linear response", "[omct]") {
+  // The translational channel then also high-passes gravity's share of the simulator's tilt:
+  // a model without that term is 65 % and 92° off in surge at low frequencies.
+  EngineConfig c = engine_config("motioncue.toml", false);
+  c.washout.translational_frame = TranslationalFrame::ReidNahon;
+  check_against_linear_filters("motioncue.toml with translational_frame = reid_nahon", c, OmctOptions::short_run());
+  // And the two frames' models do differ: without the gravity term the model is far off.
+  EngineConfig d = c;
+  d.washout.translational_frame = TranslationalFrame::SimulatorAttitude;
+  const ClassicalWashout rn(c.washout, c.dt), sa(d.washout, d.dt);
+  const OmctOptions opt = OmctOptions::short_run();
+  double largest = 0.0;
+  std::string where;
+  for (const OmctTest& t : omct_tests())
+    for (int k = 0; k < kOmctFrequencies; ++k) {
+      const auto H_rn = omct_linear_response(rn, t, omct_frequency(k), opt);
+      const auto H_sa = omct_linear_response(sa, t, omct_frequency(k), opt);
+      const double rel = std::abs(H_rn - H_sa) / std::abs(H_rn);
+      if (rel > largest) {
+        largest = rel;
+        where = std::string(t.name) + " at " + std::to_string(omct_frequency(k)) + " rad/s";
+      }
+    }
+  INFO("largest difference between the frames' models: " << largest * 100 << " % (" << where << ")");
+  CHECK(largest > 0.2);
 }
 
 TEST_CASE("OMCT: pure rotation without gravity's tilt matches its own linear response", "[omct]") {

@@ -88,6 +88,9 @@ class Engine {
   double dt() const noexcept { return config_.dt; }
   /// Ticks on which the guard acted since reset.
   long guard_active_ticks() const noexcept { return guard_ticks_; }
+  /// Cueing ticks whose commanded motion was the FK of the guard's legs rather than the
+  /// washout's request (kEngineCommandFromLegs) since reset.
+  long command_from_legs_ticks() const noexcept { return command_from_legs_ticks_; }
   /// The hydraulic capacity check of the run so far (plant on).
   const CapacityReport& capacity() const noexcept { return capacity_.report(); }
   /// Null when the plant is off.
@@ -120,6 +123,7 @@ class Engine {
   bool have_last_ = false;
   Vector3 derived_dw_ = Vector3::Zero();
   long guard_ticks_ = 0;
+  long command_from_legs_ticks_ = 0;
   EngineOutput out_;
 };
 

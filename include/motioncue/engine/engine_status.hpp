@@ -20,6 +20,10 @@ enum EngineFlag : std::uint32_t {
   kEngineDynamicsSingular = 1u << 8,  ///< inverse dynamics singular: forces held
   kEnginePlantFailed = 1u << 9,     ///< the plant's integrator failed this tick
   kEnginePumpExceeded = 1u << 10,   ///< the legs' total flow or supply power exceeded the pump's rating (plant)
+  /// While cueing, the commanded motion is the forward kinematics of the guard's legs, not the
+  /// washout's request: on a guard tick and on the ticks after one while the guard's error
+  /// decays (informational: it raises no code of its own).
+  kEngineCommandFromLegs = 1u << 11,
 };
 
 /// Most severe first (the value of `code` is the highest-ranked condition present).

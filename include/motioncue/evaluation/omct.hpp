@@ -166,6 +166,10 @@ std::vector<OmctPoint> run_omct(const EngineConfig& config, const std::vector<Om
 ///   surge_to_pitch −k_x k_tx L_x S_x / g     sway_to_roll  k_y k_ty L_y S_y / g
 /// (jω: the rotational channel integrates the Euler rate, whose samples are jω times the
 /// angle's; head-point kinematics cancel because the washout moves the head point itself.)
+/// With translational_frame = "reid_nahon" the translational channel also filters gravity's
+/// share of the simulator's tilt, R_IS·g ẑ − g ẑ ≈ g (θ, −φ, 0): the surge output gains
+/// T_x g θ_sim and the sway output −T_y g φ_sim, θ_sim and φ_sim the simulator's pitch and
+/// roll responses above (this step's attitude: no delay between the channels).
 std::complex<double> omct_linear_response(const ClassicalWashout& washout, const OmctTest& test, double omega,
                                           const OmctOptions& options);
 

@@ -42,6 +42,9 @@ struct ReplaySummary {
   double max_leg_force_N = 0.0;          ///< max |F| (inverse dynamics)
   double peak_hydraulic_power_W = 0.0;   ///< P_s·Σ|Q_L| (plant on)
   double guard_active_s = 0.0;
+  /// Cueing ticks whose commanded motion was the FK of the guard's legs instead of the
+  /// washout's request (the guard acted, or its error was still decaying after it did).
+  long command_from_legs_ticks = 0;
   long pump_exceeded_ticks = 0;          ///< ticks whose flow or supply power exceeded the pump's rating
   double first_pump_exceeded_s = -1.0;   ///< time of the first such tick, −1 if none
   double real_time_factor = 0.0;         ///< simulated time / wall time of the engine ticks
