@@ -27,10 +27,15 @@ TEST_CASE("cueing chain", "[benchmark]") {
     w.step(head_motion(s, v.p_VoH_V, 9.81), out);
     return out.platform.pose.p_NoPo_B.x();
   });
-  HeadMotion h;
+  // The washout alone on the same drive: the head motions of Case 2, recorded first.
+  std::vector<HeadMotion> heads;
+  car.reset(c.initial_speed);
+  for (const auto& in : inputs) heads.push_back(head_motion(car.step(in[0], in[1]), v.p_VoH_V, 9.81));
+  w.reset();
+  k = 0;
   MC_BENCH("washout step alone", [&] {
-    h.f_H.x() = 9.81 + 0.1 * double(k++ % 100);
-    w.step(h, out);
+    if (k % heads.size() == 0) w.reset();
+    w.step(heads[k++ % heads.size()], out);
     return out.platform.acceleration(0);
   });
   VestibularModel ves(1e-3);

@@ -37,8 +37,8 @@ TEST_CASE("engine tick", "[benchmark]") {
     double total = 0.0;
     for (double x : t) total += x;
     std::sort(t.begin(), t.end());
-    std::printf("MEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f, mean %.1f over the %zu ticks of Case 2; replay %.0fx real time)\n",
-                name, t[t.size() / 2], t[t.size() / 10], t[t.size() * 9 / 10], total / double(t.size()), t.size(),
+    std::printf("\nMEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f, p99 %.1f, mean %.1f over the %zu ticks of Case 2; replay %.0fx real time)\n",
+                name, t[t.size() / 2], t[t.size() / 10], t[t.size() * 9 / 10], t[t.size() * 99 / 100], total / double(t.size()), t.size(),
                 double(t.size()) * c.dt / (total * 1e-9));
     e.reset();
     std::size_t k = 0;

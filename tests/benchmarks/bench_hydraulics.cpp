@@ -103,8 +103,8 @@ void bench_plant(const char* name, PlantSettings s, bool catch_benchmark = false
   }
   std::sort(t.begin(), t.end());
   const double n = double(t.size());
-  std::printf("\nMEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f; %zu periods, each timed)\n", name, t[t.size() / 2],
-              t[t.size() / 10], t[t.size() * 9 / 10], t.size());
+  std::printf("\nMEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f, p99 %.1f; %zu periods, each timed)\n", name,
+              t[t.size() / 2], t[t.size() / 10], t[t.size() * 9 / 10], t[t.size() * 99 / 100], t.size());
   std::printf("STATS  %-48s steps %.2f  rhs %.2f  jac %.2f per period (max steps %ld)\n", name, steps / n, rhs / n,
               jac / n, max_steps);
 }

@@ -14,7 +14,7 @@
 namespace motioncue::bench {
 
 struct Spread {
-  double median_ns, p10_ns, p90_ns;
+  double median_ns, p10_ns, p90_ns, p99_ns;
 };
 
 template <class T>
@@ -41,9 +41,11 @@ Spread median_ns(const char* name, F&& f, int samples = 201) {
     s = std::chrono::duration<double, std::nano>(clock::now() - a).count() / batch;
   }
   std::sort(t.begin(), t.end());
-  const Spread sp{t[t.size() / 2], t[t.size() / 10], t[t.size() * 9 / 10]};
-  std::printf("MEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f; %d samples x %d calls)\n", name, sp.median_ns,
-              sp.p10_ns, sp.p90_ns, samples, batch);
+  const Spread sp{t[t.size() / 2], t[t.size() / 10], t[t.size() * 9 / 10], t[t.size() * 99 / 100]};
+  // On a line of its own: Catch2's table leaves its last line open.
+  std::printf("\nMEDIAN %-48s %10.1f ns   (p10 %.1f, p90 %.1f, p99 %.1f; %d samples x %d calls)\n", name,
+              sp.median_ns, sp.p10_ns, sp.p90_ns, sp.p99_ns, samples, batch);
+  std::fflush(stdout);
   return sp;
 }
 

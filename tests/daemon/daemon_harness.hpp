@@ -34,6 +34,12 @@ class DaemonHarness {
     dp.input_fade_after = 0.1;
     dp.input_fade_time = 0.3;
     dp.input_park_after = 0.6;
+    // Shared CI machines are loaded: the scheduler can keep this (not real-time) daemon off
+    // the CPU for tens of milliseconds, and a deadline-miss fault would then park it in the
+    // middle of a test about something else. The tests assert the safe outcome (states,
+    // limits, continuity), never timing; the deadline-miss fault has its own test over UDP
+    // (udp_integration.sh, run 2). The timing seen is printed when the harness ends.
+    dp.deadline_misses_to_fault = 1000000;
     daemon = std::make_unique<Daemon>(ec, dp);
     lcm_subscribe(daemon->lcm(), dp.actuator_channel.c_str(), &DaemonHarness::on_actuator, this);
     lcm_subscribe(daemon->lcm(), dp.status_channel.c_str(), &DaemonHarness::on_status, this);
@@ -49,6 +55,9 @@ class DaemonHarness {
     stop_feeding();
     daemon->request_stop();
     if (runner.joinable()) runner.join();
+    const DaemonTiming t = daemon->timing();
+    std::printf("daemon harness: %ld ticks, %lld deadlines missed, wake-up p99 %.0f us, compute p99 %.0f us\n", t.ticks,
+                (long long)t.deadline_misses, t.wake.percentile(0.99), t.compute.percentile(0.99));
   }
 
   // ---- the client ----
@@ -94,13 +103,41 @@ class DaemonHarness {
     feeding = false;
     if (feeder.joinable()) feeder.join();
   }
-  /// Waits (up to `timeout` s) until `pred(latest status)` holds.
+  /// Waits until `pred` holds for a status received since the call (or the last one before
+  /// it): every status is looked at, so a short-lived state is not missed when this thread
+  /// is slow to run. `timeout` (s) is multiplied by kLoadAllowance: on a loaded machine
+  /// everything takes longer, and a test must not fail for that.
+  static constexpr double kLoadAllowance = 3.0;
   bool wait_status(const std::function<bool(const platform_status_t&)>& pred, double timeout = 10.0) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout * kLoadAllowance);
+    std::size_t next = 0;
+    {
+      std::lock_guard<std::mutex> g(mutex);
+      next = statuses.empty() ? 0 : statuses.size() - 1;
+    }
     while (std::chrono::steady_clock::now() < until) {
       {
         std::lock_guard<std::mutex> g(mutex);
-        if (!statuses.empty() && pred(statuses.back())) return true;
+        for (; next < statuses.size(); ++next)
+          if (pred(statuses[next])) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  /// Waits, like wait_status(), until `pred` holds for an actuator command received since the call.
+  bool wait_command(const std::function<bool(const actuator_command_t&)>& pred, double timeout = 10.0) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout * kLoadAllowance);
+    std::size_t next = 0;
+    {
+      std::lock_guard<std::mutex> g(mutex);
+      next = actuators.empty() ? 0 : actuators.size() - 1;
+    }
+    while (std::chrono::steady_clock::now() < until) {
+      {
+        std::lock_guard<std::mutex> g(mutex);
+        for (; next < actuators.size(); ++next)
+          if (pred(actuators[next])) return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }

@@ -28,7 +28,9 @@ TEST_CASE("daemon: engage, cue, park: gap-free ticks inside the limits", "[daemo
   h.command(int(engine_command_t::ENGAGE));
   REQUIRE(h.wait_state(BaseState::Engaging, 2.0));
   REQUIRE(h.wait_state(BaseState::Engaged, 5.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The cue fades in once engaged.
+  REQUIRE(h.wait_status([](const St& s) { return s.state == int(St::ENGAGED) && s.cue_gain > 0.99; }, 2.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto cmds = h.commands();
   CHECK(cmds.back().cue_gain > 0.99);
   CHECK(cmds.back().input_seq > 0);
@@ -125,7 +127,11 @@ TEST_CASE("daemon: a vehicle reset fades the cue out and in, no spike", "[daemon
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   resets = 1;
   REQUIRE(h.wait_status([](const St& s) { return s.vehicle_resets >= 1; }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  // Faded out to 0 and back in to 1 (0.3 s each way here; longer when load delays ticks).
+  using Cmd = actuator_command_t;
+  REQUIRE(h.wait_command([](const Cmd& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 0.0; }, 2.0));
+  REQUIRE(h.wait_command([](const Cmd& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 1.0; }, 2.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto cmds = h.commands();
   bool dipped = false;
   for (const auto& c : cmds) dipped |= c.state == int(St::ENGAGED) && c.cue_gain == 0.0;
@@ -158,7 +164,7 @@ TEST_CASE("daemon: a stop while ENGAGED parks, publishes a final status and exit
   REQUIRE(h.wait_state(BaseState::Parking, 2.0));
   REQUIRE(h.wait_status([](const St& s) { return s.shutting_down == 1; }, 6.0));
   CHECK(h.last_status().state == int(St::PARKED));
-  for (int i = 0; i < 200 && !h.finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 2000 && !h.finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   CHECK(h.finished);
   CHECK(h.exit_code == 0);
   h.check_commands();

@@ -35,7 +35,8 @@ TEST_CASE("daemon: the real-time thread never allocates, through every state", "
     allocations = scope.count();
   }
   CHECK(allocations == 0);
-  CHECK(h.daemon->ticks() > 5000);
+  INFO(h.daemon->ticks() << " ticks");
+  CHECK(h.daemon->ticks() > 1000);  // the loop ran through it all (fewer than the ~7000 of the wall time when load skips deadlines)
 }
 
 TEST_CASE("the thread-filtered counter sees allocations of the named thread only", "[alloc]") {

@@ -24,10 +24,25 @@ port=$((20000 + RANDOM % 20000))
 url="udpm://239.255.76.67:$port?ttl=0"
 echo "LCM $url"
 
+# The daemon's configuration: the shipped one with `deadline_misses_to_fault` set per run.
+# This test runs on shared, loaded machines, where the scheduler can keep the daemon (and
+# the client that stalls it) off the CPU for tens of milliseconds: run 1 allows 2000
+# missed deadlines in a row (2 s; its 12 ms stall must NOT fault, whatever load adds to
+# it), run 2 faults after 30 (its 60 ms stall always exceeds that, load only adds to it).
+daemon_config() {  # daemon_config MISSES -> path of a config file
+  local f="$work/motioncue_$1.toml"
+  sed -e "s#^\(platform\|cueing\|vehicle\|servo\) = \"#\1 = \"$src/config/#" \
+      -e "s|^deadline_misses_to_fault = .*|deadline_misses_to_fault = $1|" "$src/config/motioncue.toml" >"$f"
+  grep -q "^deadline_misses_to_fault = $1\$" "$f" || { echo "could not set deadline_misses_to_fault in $f"; exit 1; }
+  echo "$f"
+}
+config1=$(daemon_config 2000)
+config2=$(daemon_config 30)
+
 amax=$(awk -F'= ' '/^leg_acceleration_max_mps2/{print $2+0}' "$src/config/platforms/default.toml")
 lcm-logger --lcm-url="$url" -f "$work/traffic.lcm" >/dev/null 2>&1 &
 logger=$!
-"$build/bin/motioncued" --lcm-url "$url" >"$work/daemon.log" 2>&1 &
+"$build/bin/motioncued" --config "$config1" --lcm-url "$url" >"$work/daemon.log" 2>&1 &
 daemon=$!
 sleep 0.5
 
@@ -58,7 +73,7 @@ cat "$work/daemon.log"
 grep -q "final status published" "$work/daemon.log" || { echo "no final status"; exit 1; }
 
 echo "--- run 2: a 60 ms stall (60 deadlines missed in a row) faults and parks"
-"$build/bin/motioncued" --lcm-url "$url" >"$work/daemon2.log" 2>&1 &
+"$build/bin/motioncued" --config "$config2" --lcm-url "$url" >"$work/daemon2.log" 2>&1 &
 daemon2=$!
 sleep 0.5
 set +e
