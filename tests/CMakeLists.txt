@@ -87,6 +87,15 @@ if(MOTIONCUE_BUILD_TESTS)
     add_dependencies(motioncue_cli_tests motioncue_cli motioncue_config_copy)
     catch_discover_tests(motioncue_cli_tests)
 
+    # The refactoring guard: Cases 1 and 2, plant on and off, byte-identical time series and
+    # equal summaries against tests/data/baseline (regenerated only by a change meant to
+    # change behaviour, in the same commit: tests/regression/baseline.py --update).
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    add_test(NAME baseline_cases_byte_identical
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/baseline.py
+                     $<TARGET_FILE:motioncue_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(baseline_cases_byte_identical PROPERTIES LABELS regression TIMEOUT 300)
+
     # The OMCT command (its shortened run) and the replay's perception scores (issue 7).
     add_executable(motioncue_evaluation_cli_tests evaluation/test_evaluation_cli.cpp)
     target_link_libraries(motioncue_evaluation_cli_tests PRIVATE motioncue_test_support)
