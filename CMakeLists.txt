@@ -41,17 +41,12 @@ target_compile_options(motioncue_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>
   $<$<AND:$<BOOL:${MOTIONCUE_WARNINGS_AS_ERRORS}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>)
 
-# ---- header-only core: kinematics and dynamics ---------------------------------
-add_library(motioncue_core INTERFACE)
-add_library(motioncue::core ALIAS motioncue_core)
-set_target_properties(motioncue_core PROPERTIES EXPORT_NAME core)
-target_include_directories(motioncue_core INTERFACE
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(motioncue_core INTERFACE Eigen3::Eigen)
-target_compile_features(motioncue_core INTERFACE cxx_std_17)
-
-# ---- compiled library: configuration, plant, engine ----------------------------
+# ---- the layers (docs/architecture.md): core -> config -> tools, daemon -> apps ----------
+# core:   the pipeline's stages and the Engine on plain parameter structs (header-only Eigen
+#         kinematics and dynamics; the CVODE plant); no file formats, no I/O.
+# config: every key, unit, default and range of the TOML files, once; ConfigError.
+# tools:  replay reports, the OMCT, figures.   daemon: motioncued's runtime over LCM.
+# motioncue::motioncue is the umbrella (core + config + tools) that vendors link.
 add_subdirectory(src)
 
 # ---- apps, tests -----------------------------------------------------------------
@@ -68,7 +63,7 @@ endif()
 # ---- install and export (find_package(motioncue CONFIG)) -------------------------
 install(DIRECTORY include/motioncue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/config)
-install(TARGETS motioncue_core motioncue EXPORT motioncueTargets
+install(TARGETS motioncue_core motioncue_config motioncue_tools motioncue EXPORT motioncueTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,33 +1,60 @@
-add_library(motioncue
-  io/toml_reader.cpp
-  io/platform_config.cpp
-  io/csv_table.cpp
-  io/config_paths.cpp
-  io/hydraulic_config.cpp
-  io/servo_config.cpp
-  hydraulics/hydraulic_plant.cpp
-  io/cueing_config.cpp
-  io/vehicle_config.cpp
-  cueing/classical_washout.cpp
-  vehicle/half_car.cpp
-  vehicle/scenario.cpp
-  io/scenario_config.cpp
-  engine/engine_config.cpp
-  engine/engine.cpp
-  report/gnuplot.cpp
-  report/replay.cpp
-  report/summary.cpp
-  report/figures.cpp
-  evaluation/omct.cpp
-  evaluation/omct_report.cpp
+# ---- core: the stages and the Engine -------------------------------------------------
+add_library(motioncue_core STATIC
+  core/cueing/classical_washout.cpp
+  core/vehicle/half_car.cpp
+  core/vehicle/scenario.cpp
+  core/hydraulics/hydraulic_plant.cpp
+  core/engine/engine.cpp
 )
+add_library(motioncue::core ALIAS motioncue_core)
+set_target_properties(motioncue_core PROPERTIES EXPORT_NAME core)
+target_include_directories(motioncue_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(motioncue_core PUBLIC cxx_std_17)
+target_link_libraries(motioncue_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband $<BUILD_INTERFACE:motioncue_warnings>)
+
+# ---- config: the TOML files ---------------------------------------------------------------
+add_library(motioncue_config STATIC
+  config/toml_reader.cpp
+  config/platform_config.cpp
+  config/hydraulic_config.cpp
+  config/servo_config.cpp
+  config/cueing_config.cpp
+  config/vehicle_config.cpp
+  config/scenario_config.cpp
+  config/engine_config.cpp
+  config/csv_table.cpp
+  config/config_paths.cpp
+)
+add_library(motioncue::config ALIAS motioncue_config)
+set_target_properties(motioncue_config PROPERTIES EXPORT_NAME config)
+target_include_directories(motioncue_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(motioncue_config PUBLIC motioncue_core
+                      PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:motioncue_warnings>)
+
+# ---- tools: replay reports, OMCT, figures ---------------------------------------------------
+add_library(motioncue_tools STATIC
+  tools/report/gnuplot.cpp
+  tools/report/replay.cpp
+  tools/report/summary.cpp
+  tools/report/figures.cpp
+  tools/evaluation/omct.cpp
+  tools/evaluation/omct_report.cpp
+)
+add_library(motioncue::tools ALIAS motioncue_tools)
+set_target_properties(motioncue_tools PROPERTIES EXPORT_NAME tools)
+target_include_directories(motioncue_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(motioncue_tools PUBLIC motioncue_core motioncue_config Threads::Threads
+                      PRIVATE $<BUILD_INTERFACE:motioncue_warnings>)
+
+# ---- the umbrella ---------------------------------------------------------------------------
+add_library(motioncue INTERFACE)
 add_library(motioncue::motioncue ALIAS motioncue)
 set_target_properties(motioncue PROPERTIES EXPORT_NAME motioncue)
-target_include_directories(motioncue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(motioncue
-  PUBLIC motioncue_core SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-         SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
-  PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:motioncue_warnings>)
+target_link_libraries(motioncue INTERFACE motioncue_core motioncue_config motioncue_tools)
 
 # ---- the daemon: LCM types (lcm-gen at build time) and the runtime ----------------------
 if(MOTIONCUE_BUILD_DAEMON)
@@ -57,11 +84,11 @@ if(MOTIONCUE_BUILD_DAEMON)
   # Every user of the generated types needs -fno-strict-aliasing (docs/lcm.md; tested).
   target_compile_options(motioncue_lcmtypes INTERFACE -fno-strict-aliasing)
 
-  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/motion_core.cpp daemon/daemon.cpp
+  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp daemon/daemon.cpp
                                       daemon/lcm_log.cpp)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(motioncue_daemon PUBLIC motioncue motioncue_lcmtypes Threads::Threads
-                        PRIVATE tomlplusplus::tomlplusplus motioncue_warnings)
+  target_link_libraries(motioncue_daemon PUBLIC motioncue_core motioncue_config motioncue_tools motioncue_lcmtypes
+                        Threads::Threads PRIVATE motioncue_warnings)
 
   # Other programs generate their own bindings from the installed .lcm files.
   install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/lcm)

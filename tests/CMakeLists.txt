@@ -20,9 +20,9 @@ if(MOTIONCUE_BUILD_TESTS)
     kinematics/test_forward_kinematics.cpp
     kinematics/test_workspace.cpp
     dynamics/test_inverse_dynamics.cpp
-    io/test_platform_config.cpp
-    io/test_csv_table.cpp
-    io/test_cueing_config.cpp
+    config/test_platform_config.cpp
+    config/test_csv_table.cpp
+    config/test_cueing_config.cpp
     cueing/test_lti_filter.cpp
     cueing/test_scaling.cpp
     cueing/test_euler_rates.cpp

@@ -3,6 +3,7 @@
 // with find_package(motioncue) and target_link_libraries(... motioncue::motioncue).
 #include <cstdio>
 
+#include <motioncue/config/engine_config.hpp>
 #include <motioncue/engine/engine.hpp>
 
 int main(int argc, char** argv) {

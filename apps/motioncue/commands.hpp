@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "motioncue/engine/engine_config.hpp"
+#include "motioncue/config/engine_config.hpp"
 
 namespace motioncue::app {
 

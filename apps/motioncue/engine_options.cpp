@@ -1,6 +1,6 @@
 // The engine options shared by `motioncue replay` and `motioncue omct`.
 #include "commands.hpp"
-#include "motioncue/io/config_paths.hpp"
+#include "motioncue/config/config_paths.hpp"
 
 namespace motioncue::app {
 

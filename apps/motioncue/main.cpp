@@ -3,7 +3,7 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "motioncue/io/config_error.hpp"
+#include "motioncue/param_error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"motioncue: motion cueing for Stewart-platform driving simulators"};

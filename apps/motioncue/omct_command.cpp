@@ -7,8 +7,9 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "motioncue/evaluation/omct.hpp"
-#include "motioncue/evaluation/omct_report.hpp"
+#include "motioncue/cueing/classical_washout.hpp"
+#include "motioncue/tools/omct.hpp"
+#include "motioncue/tools/omct_report.hpp"
 
 namespace motioncue::app {
 namespace fs = std::filesystem;

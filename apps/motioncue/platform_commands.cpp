@@ -10,13 +10,13 @@
 
 #include "commands.hpp"
 #include "motioncue/dynamics/inverse_dynamics.hpp"
-#include "motioncue/io/config_paths.hpp"
-#include "motioncue/io/csv_table.hpp"
-#include "motioncue/io/hydraulic_config.hpp"
-#include "motioncue/io/platform_config.hpp"
+#include "motioncue/config/config_paths.hpp"
+#include "motioncue/config/csv_table.hpp"
+#include "motioncue/config/hydraulic_config.hpp"
+#include "motioncue/config/platform_config.hpp"
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "motioncue/kinematics/workspace.hpp"
-#include "motioncue/report/gnuplot.hpp"
+#include "motioncue/tools/gnuplot.hpp"
 
 namespace motioncue::app {
 namespace fs = std::filesystem;

@@ -7,11 +7,12 @@
 #include <mutex>
 #include <thread>
 
+#include "motioncue/daemon/daemon_config.hpp"
 #include "commands.hpp"
 #include "motioncue/daemon/lcm_log.hpp"
-#include "motioncue/io/config_paths.hpp"
-#include "motioncue/io/scenario_config.hpp"
-#include "motioncue/report/replay.hpp"
+#include "motioncue/config/config_paths.hpp"
+#include "motioncue/config/scenario_config.hpp"
+#include "motioncue/tools/replay.hpp"
 
 namespace motioncue::app {
 namespace fs = std::filesystem;
@@ -65,7 +66,8 @@ void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool fig
 
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
-  const DaemonParams dp = load_daemon_params(engine_config_path(a.engine.config()), c);
+  // The daemon's settings of the log's configuration (the engine's come with overrides in `c`).
+  const DaemonParams dp = load_daemon_config(engine_config_path(a.engine.config())).daemon;
   const LcmLog log = read_lcm_log(file, dp);
   report::ReplayOptions opt;
   opt.out_dir = a.out;

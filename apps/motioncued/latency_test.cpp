@@ -33,7 +33,7 @@ void publish(lcm_t* lcm, const char* channel, const Msg& msg) {
 
 }  // namespace
 
-int run_latency_test(const EngineConfig& engine, DaemonParams params, double seconds, bool realtime) {
+int run_latency_test(const EngineParams& engine, DaemonParams params, double seconds, bool realtime) {
   params.lcm_url = "memq://";  // no network: the loop, not the transport, is measured here
   Daemon daemon(engine, params);
   std::atomic<bool> stop{false};

@@ -5,5 +5,5 @@
 #include "motioncue/daemon/daemon_params.hpp"
 
 namespace motioncue::app {
-int run_latency_test(const EngineConfig& engine, DaemonParams params, double seconds, bool realtime);
+int run_latency_test(const EngineParams& engine, DaemonParams params, double seconds, bool realtime);
 }

@@ -8,7 +8,8 @@
 
 #include "latency_test.hpp"
 #include "motioncue/daemon/daemon.hpp"
-#include "motioncue/io/config_error.hpp"
+#include "motioncue/daemon/daemon_config.hpp"
+#include "motioncue/param_error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"motioncued: vehicle states in, actuator lengths and forces out over LCM, at 1 kHz"};
@@ -44,17 +45,18 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
   try {
     const std::string path = config.empty() ? motioncue::default_engine_config_path().string() : config;
-    motioncue::EngineConfig ec = motioncue::load_engine_config(path);
+    motioncue::DaemonConfig dc = motioncue::load_daemon_config(path);
+    motioncue::EngineConfig& ec = dc.engine;
+    motioncue::DaemonParams& dp = dc.daemon;
     if (plant == "on") ec.plant_enabled = true;
     if (plant == "off") ec.plant_enabled = false;
-    motioncue::DaemonParams dp = motioncue::load_daemon_params(path, ec);
     if (!url.empty()) dp.lcm_url = url;
     if (!vehicle_ch.empty()) dp.vehicle_channel = vehicle_ch;
     if (!actuator_ch.empty()) dp.actuator_channel = actuator_ch;
     if (!status_ch.empty()) dp.status_channel = status_ch;
     if (!command_ch.empty()) dp.command_channel = command_ch;
     if (auto e = motioncue::DaemonParams::validate(dp, ec))
-      throw motioncue::ConfigError("command line", 0, e->key, e->message);
+      throw motioncue::ConfigError("command line", 0, e->field, e->message);
     if (latency_test > 0.0) return motioncue::app::run_latency_test(ec, dp, latency_test, !no_realtime);
 
     motioncue::Daemon daemon(ec, dp);

@@ -16,84 +16,13 @@
 #include <Eigen/SVD>
 
 #include "motioncue/kinematics/rotation.hpp"
+#include "motioncue/param_error.hpp"
+#include "motioncue/platform_params.hpp"
 #include "motioncue/types.hpp"
 
 namespace motioncue {
 
-/// Kinematic and actuator limits of the platform.
-struct PlatformLimits {
-  double leg_length_min = 0.0;        ///< m, joint centre to joint centre
-  double leg_length_max = 0.0;        ///< m
-  double leg_velocity_max = 0.0;      ///< m/s, |dL/dt|
-  double leg_acceleration_max = 0.0;  ///< m/s², |d²L/dt²|
-  double base_joint_cone_max = 0.0;   ///< rad, angle of the leg from its neutral direction, in {B}
-  double platform_joint_cone_max = 0.0;  ///< rad, same, measured in {P}
-};
-
-/// Payload (moving platform with cabin and driver) as one rigid body.
-struct PayloadInertia {
-  double mass = 0.0;                           ///< kg
-  Vector3 p_PoPcm_P = Vector3::Zero();         ///< m, centre of gravity in {P}
-  Matrix3 I_Pcm_P = Matrix3::Zero();           ///< kg·m², about the CG, {P} axes
-};
-
-/// One part of a leg (lower = cylinder body, upper = piston and rod), axisymmetric.
-struct LegPartInertia {
-  double mass = 0.0;  ///< kg
-  /// m, along the leg: lower part from the base joint; upper part from the platform
-  /// joint towards the base.
-  double cg_distance = 0.0;
-  /// kg·m² about the part's CG: [transverse about the universal joint's moving axis,
-  /// transverse about the third axis, axial] (thesis frame D/U: x along the leg).
-  Vector3 inertia_tta = Vector3::Zero();
-};
-
-/// Viscous joint friction (thesis eqs. 2.25–2.37).
-struct JointFriction {
-  double universal = 0.0;  ///< C_u, N·m·s/rad, base joints
-  double prismatic = 0.0;  ///< C_p, N·s/m, the actuator's sliding joint
-  double spherical = 0.0;  ///< C_s, N·m·s/rad, platform joints
-};
-
-/// Raw parameters as read from a platform file. Positions in m, angles in rad.
-struct PlatformParams {
-  LegPoints p_BoBi_B{};  ///< base joint i, in {B}
-  LegPoints p_PoPi_P{};  ///< platform joint i, in {P}
-  /// Fixed axis k_i of each universal joint, in {B} (eq. 2.16). Default: horizontal and
-  /// tangential to the base-joint circle.
-  std::optional<LegPoints> k_B;
-  double neutral_height = 0.0;  ///< m, height of the {P} origin above the {B} origin at neutral
-  PlatformLimits limits;
-  PayloadInertia payload;
-  LegPartInertia lower;  ///< every leg's lower part (cylinder)
-  LegPartInertia upper;  ///< every leg's upper part (rod)
-  JointFriction friction;
-  double gravity = 9.81;  ///< m/s², acts along -z of {B}
-};
-
-/// A parameter that failed validation: the dotted key it came from and why.
-struct ParamError {
-  std::string key;      ///< e.g. "limits.leg_length_min_m"
-  std::string message;  ///< names the bad value and what is allowed
-};
-
-/// Thrown by PlatformModel's constructor; carries the offending key.
-class PlatformParamError : public std::invalid_argument {
- public:
-  explicit PlatformParamError(ParamError e)
-      : std::invalid_argument(e.key + ": " + e.message), error_(std::move(e)) {}
-  const ParamError& error() const noexcept { return error_; }
-
- private:
-  ParamError error_;
-};
-
 namespace detail {
-inline std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 /// Closest distance between segments [a0,a1] and [b0,b1].
 inline double segment_distance(const Vector3& a0, const Vector3& a1, const Vector3& b0,
                                const Vector3& b1) {
@@ -116,9 +45,9 @@ inline double segment_distance(const Vector3& a0, const Vector3& a1, const Vecto
 /// Validated platform with derived neutral-pose quantities. Immutable after construction.
 class PlatformModel {
  public:
-  /// Validates `p`; throws PlatformParamError naming the key on any violation.
+  /// Validates `p`; throws ConfigError naming the field on any violation.
   explicit PlatformModel(const PlatformParams& p) : params_(p) {
-    if (auto e = validate(p)) throw PlatformParamError(*e);
+    if (auto e = validate(p)) throw ConfigError(*e);
     derive();
   }
 
@@ -147,7 +76,7 @@ class PlatformModel {
  private:
   void derive() {
     for (std::size_t i = 0; i < kLegs; ++i) {
-      const Vector3 S = params_.p_PoPi_P[i] + p_BoNo_B() - params_.p_BoBi_B[i];
+      const Vector3 S = neutral_leg(params_, i);
       L0_[i] = S.norm();
       s0_[i] = S / L0_[i];
     }
@@ -174,64 +103,64 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
   const auto finite = [](const Vector3& v) { return v.allFinite(); };
   for (std::size_t i = 0; i < kLegs; ++i) {
     if (!finite(p.p_BoBi_B[i]))
-      return ParamError{"geometry.base_joints_m", "joint " + std::to_string(i + 1) + " is not finite"};
+      return ParamError{"p_BoBi_B", "joint " + std::to_string(i + 1) + " is not finite"};
     if (!finite(p.p_PoPi_P[i]))
-      return ParamError{"geometry.platform_joints_m",
+      return ParamError{"p_PoPi_P",
                         "joint " + std::to_string(i + 1) + " is not finite"};
   }
   for (std::size_t i = 0; i < kLegs; ++i)
     for (std::size_t j = i + 1; j < kLegs; ++j) {
       if ((p.p_BoBi_B[i] - p.p_BoBi_B[j]).norm() < 1e-3)
-        return ParamError{"geometry.base_joints_m", "joints " + std::to_string(i + 1) + " and " +
+        return ParamError{"p_BoBi_B", "joints " + std::to_string(i + 1) + " and " +
                                                         std::to_string(j + 1) +
                                                         " coincide (closer than 1 mm); each leg needs its own joint"};
       if ((p.p_PoPi_P[i] - p.p_PoPi_P[j]).norm() < 1e-3)
-        return ParamError{"geometry.platform_joints_m",
+        return ParamError{"p_PoPi_P",
                           "joints " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
                               " coincide (closer than 1 mm); each leg needs its own joint"};
     }
   if (!(std::isfinite(p.neutral_height) && p.neutral_height > 0.0))
-    return ParamError{"geometry.neutral_height_m",
+    return ParamError{"neutral_height",
                       "is " + fmt(p.neutral_height) + "; must be a positive height in metres"};
   const auto& l = p.limits;
   if (!(std::isfinite(l.leg_length_min) && l.leg_length_min > 0.0))
-    return ParamError{"limits.leg_length_min_m", "is " + fmt(l.leg_length_min) + "; must be > 0"};
+    return ParamError{"limits.leg_length_min", "is " + fmt(l.leg_length_min) + "; must be > 0"};
   if (!(std::isfinite(l.leg_length_max) && l.leg_length_max > l.leg_length_min))
-    return ParamError{"limits.leg_length_max_m",
+    return ParamError{"limits.leg_length_max",
                       "is " + fmt(l.leg_length_max) + "; must be greater than leg_length_min_m (" +
                           fmt(l.leg_length_min) + ")"};
   if (!(std::isfinite(l.leg_velocity_max) && l.leg_velocity_max > 0.0))
-    return ParamError{"limits.leg_velocity_max_mps", "is " + fmt(l.leg_velocity_max) + "; must be > 0"};
+    return ParamError{"limits.leg_velocity_max", "is " + fmt(l.leg_velocity_max) + "; must be > 0"};
   if (!(std::isfinite(l.leg_acceleration_max) && l.leg_acceleration_max > 0.0))
-    return ParamError{"limits.leg_acceleration_max_mps2",
+    return ParamError{"limits.leg_acceleration_max",
                       "is " + fmt(l.leg_acceleration_max) + "; must be > 0"};
   const double kDeg = 180.0 / M_PI;
   if (!(l.base_joint_cone_max > 0.0 && l.base_joint_cone_max < M_PI / 2))
-    return ParamError{"limits.base_joint_cone_max_deg",
+    return ParamError{"limits.base_joint_cone_max",
                       "is " + fmt(l.base_joint_cone_max * kDeg) + "; must be in (0, 90) deg"};
   if (!(l.platform_joint_cone_max > 0.0 && l.platform_joint_cone_max < M_PI / 2))
-    return ParamError{"limits.platform_joint_cone_max_deg",
+    return ParamError{"limits.platform_joint_cone_max",
                       "is " + fmt(l.platform_joint_cone_max * kDeg) + "; must be in (0, 90) deg"};
   // Payload.
   const auto& pl = p.payload;
   if (!(std::isfinite(pl.mass) && pl.mass > 0.0))
-    return ParamError{"payload.mass_kg", "is " + fmt(pl.mass) + "; must be > 0"};
-  if (!finite(pl.p_PoPcm_P)) return ParamError{"payload.cg_m", "is not finite"};
+    return ParamError{"payload.mass", "is " + fmt(pl.mass) + "; must be > 0"};
+  if (!finite(pl.p_PoPcm_P)) return ParamError{"payload.p_PoPcm_P", "is not finite"};
   const Matrix3& I = pl.I_Pcm_P;
-  if (!I.allFinite()) return ParamError{"payload.inertia_kgm2", "is not finite"};
+  if (!I.allFinite()) return ParamError{"payload.I_Pcm_P", "is not finite"};
   if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, I.cwiseAbs().maxCoeff()))
-    return ParamError{"payload.inertia_kgm2",
+    return ParamError{"payload.I_Pcm_P",
                       "is not symmetric (I[0][1]=" + fmt(I(0, 1)) + ", I[1][0]=" + fmt(I(1, 0)) +
                           ", ...); an inertia tensor must equal its transpose"};
   {
     Eigen::SelfAdjointEigenSolver<Matrix3> es(I);
     const Vector3 ev = es.eigenvalues();
     if (ev.minCoeff() <= 0.0)
-      return ParamError{"payload.inertia_kgm2",
+      return ParamError{"payload.I_Pcm_P",
                         "is not positive definite (smallest principal moment " + fmt(ev.minCoeff()) +
                             " kg·m²); all principal moments must be > 0"};
     if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9))
-      return ParamError{"payload.inertia_kgm2",
+      return ParamError{"payload.I_Pcm_P",
                         "violates the triangle inequality of principal moments (" + fmt(ev(0)) +
                             " + " + fmt(ev(1)) + " < " + fmt(ev(2)) + "); no rigid body has it"};
   }
@@ -239,23 +168,23 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
   const auto part = [&](const LegPartInertia& lp, const char* pre) -> std::optional<ParamError> {
     const std::string s(pre);
     if (!(std::isfinite(lp.mass) && lp.mass > 0.0))
-      return ParamError{"legs." + s + "_mass_kg", "is " + fmt(lp.mass) + "; must be > 0"};
+      return ParamError{s + ".mass", "is " + fmt(lp.mass) + "; must be > 0"};
     // The part's centre of gravity lies on the leg between its joints, whose distance is at
     // least the shortest leg length.
     if (!(std::isfinite(lp.cg_distance) && lp.cg_distance >= 0.0 && lp.cg_distance <= p.limits.leg_length_min))
-      return ParamError{"legs." + s + (s == "lower" ? "_cg_from_base_joint_m" : "_cg_from_platform_joint_m"),
+      return ParamError{s + ".cg_distance",
                         "is " + fmt(lp.cg_distance) + " m; must be in [0, leg_length_min_m = " +
                             fmt(p.limits.leg_length_min) + " m] (on the leg, between its joints)"};
     const Vector3& t = lp.inertia_tta;
     if (!t.allFinite() || t.minCoeff() <= 0.0)
-      return ParamError{"legs." + s + "_inertia_kgm2",
+      return ParamError{s + ".inertia_tta",
                         "must be three positive moments [transverse, transverse, axial] in kg·m²"};
     if (std::abs(t(0) - t(1)) > 1e-9 * t(0))
-      return ParamError{"legs." + s + "_inertia_kgm2",
+      return ParamError{s + ".inertia_tta",
                         "transverse moments differ (" + fmt(t(0)) + " vs " + fmt(t(1)) +
                             "); the model neglects leg spin and needs axisymmetric leg parts"};
     if (t(2) > 2.0 * t(0) * (1.0 + 1e-9))
-      return ParamError{"legs." + s + "_inertia_kgm2",
+      return ParamError{s + ".inertia_tta",
                         "axial moment " + fmt(t(2)) + " exceeds twice the transverse moment; no rigid body has it"};
     return std::nullopt;
   };
@@ -263,18 +192,18 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
   if (auto e = part(p.upper, "upper")) return e;
   const auto& f = p.friction;
   if (!(f.universal >= 0.0 && std::isfinite(f.universal)))
-    return ParamError{"friction.universal_joint_Nms_per_rad", "is " + fmt(f.universal) + "; must be >= 0"};
+    return ParamError{"friction.universal", "is " + fmt(f.universal) + "; must be >= 0"};
   if (!(f.prismatic >= 0.0 && std::isfinite(f.prismatic)))
-    return ParamError{"friction.prismatic_joint_Ns_per_m", "is " + fmt(f.prismatic) + "; must be >= 0"};
+    return ParamError{"friction.prismatic", "is " + fmt(f.prismatic) + "; must be >= 0"};
   if (!(f.spherical >= 0.0 && std::isfinite(f.spherical)))
-    return ParamError{"friction.spherical_joint_Nms_per_rad", "is " + fmt(f.spherical) + "; must be >= 0"};
+    return ParamError{"friction.spherical", "is " + fmt(f.spherical) + "; must be >= 0"};
   if (!(std::isfinite(p.gravity) && p.gravity >= 9.7 && p.gravity <= 9.9))
-    return ParamError{"environment.gravity_mps2",
+    return ParamError{"gravity",
                       "is " + fmt(p.gravity) + "; must be in [9.7, 9.9] (the Earth's, 9.78 at the equator to 9.83 at the poles)"};
   if (p.k_B) {
     for (std::size_t i = 0; i < kLegs; ++i)
       if (!(*p.k_B)[i].allFinite() || (*p.k_B)[i].norm() < 1e-9)
-        return ParamError{"geometry.base_joint_axes",
+        return ParamError{"k_B",
                           "axis " + std::to_string(i + 1) + " must be a finite non-zero vector"};
   }
   // Legs must not cross (closest approach between the legs' segments, ends excluded,
@@ -288,7 +217,7 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
       const Vector3 aj = p.p_BoBi_B[j] + 0.02 * S[j], bj = p.p_BoBi_B[j] + 0.98 * S[j];
       const double d = detail::segment_distance(ai, bi, aj, bj);
       if (d < 0.05)
-        return ParamError{"geometry.platform_joints_m",
+        return ParamError{"p_PoPi_P",
                           "legs " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
                               " cross at the neutral pose (closest approach " + fmt(d) +
                               " m); leg i joins base joint i to platform joint i, check the order"};
@@ -297,12 +226,12 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
   for (std::size_t i = 0; i < kLegs; ++i) {
     const double L = S[i].norm();
     if (L <= l.leg_length_min || L >= l.leg_length_max)
-      return ParamError{"geometry.neutral_height_m",
+      return ParamError{"neutral_height",
                         "gives leg " + std::to_string(i + 1) + " a neutral length of " + fmt(L) +
                             " m, outside the stroke (" + fmt(l.leg_length_min) + ", " +
                             fmt(l.leg_length_max) + ") m"};
     if (p.k_B && (*p.k_B)[i].normalized().cross(S[i] / L).norm() < 1e-3)
-      return ParamError{"geometry.base_joint_axes",
+      return ParamError{"k_B",
                         "axis " + std::to_string(i + 1) + " is parallel to its leg at the neutral pose"};
   }
   // Non-singular at neutral.
@@ -314,7 +243,7 @@ inline std::optional<ParamError> PlatformModel::validate(const PlatformParams& p
   Eigen::JacobiSVD<Matrix6> svd(J);
   const double cond = svd.singularValues()(0) / svd.singularValues()(5);
   if (!(cond < 1e4))
-    return ParamError{"geometry.platform_joints_m",
+    return ParamError{"p_PoPi_P",
                       "the neutral pose is singular (Jacobian condition number " + fmt(cond) +
                           "); the joints cannot hold the platform in all six directions"};
   return std::nullopt;

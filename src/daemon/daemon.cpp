@@ -97,7 +97,7 @@ std::string fault_names(std::int32_t f) {
 }  // namespace
 
 struct Daemon::Impl {
-  Impl(const EngineConfig& e, const DaemonParams& d)
+  Impl(const EngineParams& e, const DaemonParams& d)
       : ec(e), dp(d), core(e, d), cond(d.input_fade_after, d.input_fade_time, e.dt) {
     lcm = lcm_create(d.lcm_url.c_str());
     if (!lcm) {
@@ -458,7 +458,7 @@ struct Daemon::Impl {
     rt_done.store(true, std::memory_order_release);
   }
 
-  EngineConfig ec;
+  EngineParams ec;
   DaemonParams dp;
   lcm_t* lcm = nullptr;
   MotionCore core;
@@ -486,7 +486,7 @@ struct Daemon::Impl {
   std::int64_t deadline_misses = 0, queue_drops = 0;
 };
 
-Daemon::Daemon(const EngineConfig& engine, const DaemonParams& params) : impl_(std::make_unique<Impl>(engine, params)) {}
+Daemon::Daemon(const EngineParams& engine, const DaemonParams& params) : impl_(std::make_unique<Impl>(engine, params)) {}
 Daemon::~Daemon() = default;
 
 void Daemon::request_stop() noexcept { impl_->stop.store(true, std::memory_order_release); }

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "motioncue/actuator_command_t.hpp"
-#include "motioncue/io/config_error.hpp"
+#include "motioncue/param_error.hpp"
 #include "motioncue/vehicle_state_t.hpp"
 
 namespace motioncue {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motioncue/platform_model.hpp"
+
 namespace motioncue {
 
-MotionCore::MotionCore(const EngineConfig& engine, const DaemonParams& daemon)
+MotionCore::MotionCore(const EngineParams& engine, const DaemonParams& daemon)
     : params_(daemon), engine_(engine) {
-  if (auto e = DaemonParams::validate(daemon, engine)) throw PlatformParamError(*e);
+  if (auto e = DaemonParams::validate(daemon, engine)) throw ConfigError(*e);
   park_.setConstant(daemon.park_length);
   neutral_ = engine_.platform().neutral_lengths();
   reset();

@@ -5,7 +5,7 @@
 #include <random>
 #include <sstream>
 
-#include "motioncue/io/csv_table.hpp"
+#include "motioncue/config/csv_table.hpp"
 #include "support/test_support.hpp"
 
 using namespace motioncue;

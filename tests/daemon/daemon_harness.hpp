@@ -15,6 +15,7 @@
 
 #include "motioncue/actuator_command_t.hpp"
 #include "motioncue/daemon/daemon.hpp"
+#include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/engine_command_t.hpp"
 #include "motioncue/platform_status_t.hpp"
 #include "motioncue/vehicle_state_t.hpp"
@@ -25,9 +26,10 @@ namespace motioncue::test {
 class DaemonHarness {
  public:
   explicit DaemonHarness(bool plant = true) {
-    ec = load_engine_config(config_dir() / "motioncue.toml");
+    const DaemonConfig dc = load_daemon_config(config_dir() / "motioncue.toml");
+    ec = dc.engine;
     ec.plant_enabled = plant;
-    dp = load_daemon_params(config_dir() / "motioncue.toml", ec);
+    dp = dc.daemon;
     dp.lcm_url = "memq://";
     dp.engage_time = 1.0;
     dp.park_time = 2.0;

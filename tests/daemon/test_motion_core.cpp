@@ -1,7 +1,7 @@
 // What the platform does in each state: the engage and park ramps, the fades, determinism.
 #include <catch2/catch.hpp>
 
-#include "motioncue/daemon/daemon_params.hpp"
+#include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/input_conditioner.hpp"
 #include "motioncue/daemon/motion_core.hpp"
 #include "support/cueing_support.hpp"
@@ -10,8 +10,9 @@ using namespace motioncue;
 
 namespace {
 struct Setup {
-  EngineConfig ec = load_engine_config(test::config_dir() / "motioncue.toml");
-  DaemonParams dp = load_daemon_params(test::config_dir() / "motioncue.toml", ec);
+  DaemonConfig dc = load_daemon_config(test::config_dir() / "motioncue.toml");
+  EngineConfig ec = dc.engine;
+  DaemonParams dp = dc.daemon;
 };
 }  // namespace
 
@@ -143,28 +144,29 @@ TEST_CASE("motion core: deterministic to the bit for the same states, gains and 
 }
 
 TEST_CASE("daemon params: each check names its key; the four channels must differ", "[daemon][config]") {
-  const EngineConfig ec = load_engine_config(test::config_dir() / "motioncue.toml");
-  const DaemonParams ok = load_daemon_params(test::config_dir() / "motioncue.toml", ec);
+  const DaemonConfig dc = load_daemon_config(test::config_dir() / "motioncue.toml");
+  const EngineConfig& ec = dc.engine;
+  const DaemonParams& ok = dc.daemon;
   CHECK(!DaemonParams::validate(ok, ec));
   DaemonParams d = ok;
   d.status_channel = d.vehicle_channel;
   auto e = DaemonParams::validate(d, ec);
   REQUIRE(e);
-  CHECK(e->key == "daemon.status_channel");
+  CHECK(e->field == "status_channel");
   CHECK_THAT(e->message, Catch::Contains("MOTIONCUE_VEHICLE_STATE") && Catch::Contains("vehicle_channel"));
   d = ok;
   d.command_channel = d.actuator_channel;
   e = DaemonParams::validate(d, ec);
   REQUIRE(e);
-  CHECK(e->key == "daemon.command_channel");
+  CHECK(e->field == "command_channel");
   d = ok;
   d.engage_time = 0.1;  // park to neutral in 0.1 s would exceed the leg velocity limit
   e = DaemonParams::validate(d, ec);
   REQUIRE(e);
-  CHECK(e->key == "daemon.engage_time_s");
+  CHECK(e->field == "engage_time");
   d = ok;
   d.park_length = ec.platform.limits.leg_length_min;  // inside the stroke, but in the guard's margin
   e = DaemonParams::validate(d, ec);
   REQUIRE(e);
-  CHECK(e->key == "daemon.park_length_m");
+  CHECK(e->field == "park_length");
 }

@@ -265,7 +265,7 @@ TEST_CASE("engine config: [twin] scales the plant's actuators only, and a bad fa
     CHECK(err.file() == (dir.path / "d.toml").string());
     CHECK(err.key() == "[twin] bulk_modulus_factor");
     CHECK(err.line() == test::line_of(stiff, "bulk_modulus_factor"));
-    CHECK_THAT(err.what(), Catch::Contains("bulk_modulus_bar") && Catch::Contains("60000"));
+    CHECK_THAT(err.what(), Catch::Contains("bulk_modulus is 60000 bar"));
   }
 }
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <map>
 
-#include "motioncue/io/csv_table.hpp"
+#include "motioncue/config/csv_table.hpp"
 #include "support/test_support.hpp"
 
 using namespace motioncue;

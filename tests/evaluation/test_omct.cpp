@@ -3,8 +3,8 @@
 // looks like, and the whole chain against the cueing chain.
 #include <catch2/catch.hpp>
 
-#include "motioncue/evaluation/omct.hpp"
-#include "motioncue/evaluation/omct_report.hpp"
+#include "motioncue/tools/omct.hpp"
+#include "motioncue/tools/omct_report.hpp"
 #include "support/cueing_support.hpp"
 
 using namespace motioncue;

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "motioncue/engine/engine.hpp"
-#include "motioncue/evaluation/perception_error.hpp"
+#include "motioncue/perception/perception_error.hpp"
 #include "support/cueing_support.hpp"
 
 using namespace motioncue;

@@ -6,8 +6,8 @@
 
 #include <map>
 
-#include "motioncue/io/scenario_config.hpp"
-#include "motioncue/report/replay.hpp"
+#include "motioncue/config/scenario_config.hpp"
+#include "motioncue/tools/replay.hpp"
 #include "support/test_support.hpp"
 
 using namespace motioncue;

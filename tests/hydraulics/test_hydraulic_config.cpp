@@ -2,8 +2,8 @@
 // the key (and the value where there is one), and no parameters come out of it.
 #include <catch2/catch.hpp>
 
-#include "motioncue/io/hydraulic_config.hpp"
-#include "motioncue/io/platform_config.hpp"
+#include "motioncue/config/hydraulic_config.hpp"
+#include "motioncue/config/platform_config.hpp"
 #include "support/config_error_support.hpp"
 
 using namespace motioncue;

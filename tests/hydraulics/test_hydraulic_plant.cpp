@@ -468,10 +468,10 @@ TEST_CASE("invalid inputs and a mismatched step variant are refused without chan
   // Configuration time: invalid settings throw, naming the key.
   PlantSettings band = s;
   band.linear_solver = PlantLinearSolver::Band;
-  CHECK_THROWS_WITH(HydraulicPlant(hp, band), Catch::Contains("plant.linear_solver"));
+  CHECK_THROWS_WITH(HydraulicPlant(hp, band), Catch::Contains("linear_solver"));
   HydraulicParams no_area = hp;
   no_area.piston_area = 0.0;
-  CHECK_THROWS_WITH(HydraulicPlant(no_area), Catch::Contains("piston_area_cm2"));
+  CHECK_THROWS_WITH(HydraulicPlant(no_area), Catch::Contains("piston_area"));
 }
 
 TEST_CASE("the work cap per period gives WorkLimit, the state parked at the period start",

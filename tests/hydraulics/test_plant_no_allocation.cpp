@@ -8,8 +8,8 @@
 
 #include "motioncue/hydraulics/capacity_monitor.hpp"
 #include "motioncue/hydraulics/hydraulic_plant.hpp"
-#include "motioncue/io/hydraulic_config.hpp"
-#include "motioncue/io/servo_config.hpp"
+#include "motioncue/config/hydraulic_config.hpp"
+#include "motioncue/config/servo_config.hpp"
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "motioncue/servo/leg_servo.hpp"
 #include "support/alloc_counter.hpp"

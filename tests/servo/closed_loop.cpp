@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "motioncue/io/hydraulic_config.hpp"
-#include "motioncue/io/servo_config.hpp"
+#include "motioncue/config/hydraulic_config.hpp"
+#include "motioncue/config/servo_config.hpp"
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "support/test_support.hpp"
 

@@ -2,7 +2,7 @@
 // the line and the key, and no config comes out of it.
 #include <catch2/catch.hpp>
 
-#include "motioncue/io/servo_config.hpp"
+#include "motioncue/config/servo_config.hpp"
 #include "support/config_error_support.hpp"
 
 using namespace motioncue;

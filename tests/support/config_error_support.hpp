@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "motioncue/io/config_error.hpp"
+#include "motioncue/param_error.hpp"
 #include "support/test_support.hpp"
 
 namespace motioncue::test {

@@ -5,9 +5,14 @@
 #include <complex>
 #include <functional>
 
+#include "motioncue/config/engine_config.hpp"
 #include "motioncue/cueing/classical_washout.hpp"
-#include "motioncue/io/cueing_config.hpp"
-#include "motioncue/io/vehicle_config.hpp"
+#include "motioncue/engine/engine.hpp"
+#include "motioncue/kinematics/inverse_kinematics.hpp"
+#include "motioncue/vehicle/half_car.hpp"
+#include "motioncue/vehicle/head_motion.hpp"
+#include "motioncue/config/cueing_config.hpp"
+#include "motioncue/config/vehicle_config.hpp"
 #include "motioncue/vehicle/smooth_profile.hpp"
 #include "support/test_support.hpp"
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "motioncue/io/platform_config.hpp"
+#include "motioncue/config/platform_config.hpp"
 #include "motioncue/kinematics/workspace.hpp"
 
 namespace motioncue::test {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "motioncue/cueing/scaling.hpp"
-#include "motioncue/platform_model.hpp"
+#include "motioncue/param_error.hpp"
 #include "motioncue/types.hpp"
 
 namespace motioncue {

@@ -17,7 +17,7 @@
 #include "motioncue/daemon/daemon_params.hpp"
 #include "motioncue/daemon/latency_histogram.hpp"
 #include "motioncue/daemon/motion_base_state_machine.hpp"
-#include "motioncue/engine/engine_config.hpp"
+#include "motioncue/engine/engine_params.hpp"
 
 typedef struct _lcm_t lcm_t;  // LCM's handle (lcm/lcm.h)
 
@@ -42,7 +42,7 @@ class Daemon {
  public:
   /// Validates, builds the engine and opens LCM (throws ConfigError or std::runtime_error
   /// with what to fix, e.g. a missing multicast route).
-  Daemon(const EngineConfig& engine, const DaemonParams& params);
+  Daemon(const EngineParams& engine, const DaemonParams& params);
   ~Daemon();
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;

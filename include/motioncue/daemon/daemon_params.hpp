@@ -3,10 +3,11 @@
 /// The daemon's own settings: transport, motion-base timing and input checks. The
 /// `[daemon]` table of the engine TOML (config/motioncue.toml; keys in docs/config.md).
 
-#include <filesystem>
+#include <optional>
 #include <string>
 
-#include "motioncue/engine/engine_config.hpp"
+#include "motioncue/engine/engine_params.hpp"
+#include "motioncue/param_error.hpp"
 
 namespace motioncue {
 
@@ -31,11 +32,14 @@ struct DaemonParams {
   double max_speed = 150.0;          ///< m/s
   int realtime_priority = 80;        ///< SCHED_FIFO priority asked for (0: do not ask)
 
-  /// Checks everything against the engine configuration; the key names the [daemon] entry.
-  static std::optional<ParamError> validate(const DaemonParams& d, const EngineConfig& e);
+  /// Checks everything against the engine's parameters (the guard's usable stroke, the leg
+  /// limits, the tick); the field names the member. (Loaded and checked with the engine
+  /// file by motioncue/config/daemon_config.hpp.)
+  static std::optional<ParamError> validate(const DaemonParams& d, const EngineParams& e);
+  /// The default park length for `e`: 5 mm above the bottom of the usable stroke.
+  static double default_park_length(const EngineParams& e) noexcept {
+    return e.guard.usable_stroke_min(e.platform.limits) + 0.005;
+  }
 };
-
-/// Reads the [daemon] table of the engine TOML (all keys optional; defaults above).
-DaemonParams load_daemon_params(const std::filesystem::path& engine_file, const EngineConfig& engine);
 
 }  // namespace motioncue

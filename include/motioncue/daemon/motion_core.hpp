@@ -18,7 +18,7 @@ namespace motioncue {
 
 class MotionCore {
  public:
-  MotionCore(const EngineConfig& engine, const DaemonParams& daemon);
+  MotionCore(const EngineParams& engine, const DaemonParams& daemon);
 
   /// Parked at rest.
   void reset() noexcept;

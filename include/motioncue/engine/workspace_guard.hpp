@@ -20,36 +20,10 @@
 #include <optional>
 #include <string>
 
-#include "motioncue/kinematics/inverse_kinematics.hpp"
-#include "motioncue/platform_model.hpp"
+#include "motioncue/engine/guard_params.hpp"
+#include "motioncue/kinematics/leg_state.hpp"
 
 namespace motioncue {
-
-struct GuardParams {
-  double stroke_margin = 0.02;   ///< m kept free at each end of the stroke
-  /// Fraction of a_max used for braking towards the stroke ends (the rest is headroom for
-  /// tracking while braking).
-  double braking_fraction = 0.8;
-  double tracking_frequency = 40.0;  ///< rad/s of the correction towards the desired leg state
-  double approach_frequency = 10.0;  ///< k (1/s): near a stroke end the leg slows as e^(−k t)
-
-  static std::optional<ParamError> validate(const GuardParams& g, const PlatformLimits& lim) {
-    const double half = 0.5 * (lim.leg_length_max - lim.leg_length_min);
-    if (!(g.stroke_margin >= 0.0 && g.stroke_margin < 0.5 * half))
-      return ParamError{"guard.stroke_margin_m",
-                        "is " + detail::fmt(g.stroke_margin) + "; must be in [0, " + detail::fmt(0.5 * half) +
-                            ") m (a quarter of the stroke)"};
-    if (!(g.braking_fraction > 0.1 && g.braking_fraction <= 1.0))
-      return ParamError{"guard.braking_fraction", "is " + detail::fmt(g.braking_fraction) + "; must be in (0.1, 1]"};
-    if (!(g.tracking_frequency > 1.0 && g.tracking_frequency < 1000.0))
-      return ParamError{"guard.tracking_frequency_radps",
-                        "is " + detail::fmt(g.tracking_frequency) + "; must be in (1, 1000) rad/s"};
-    if (!(g.approach_frequency > 0.1 && g.approach_frequency < 1000.0))
-      return ParamError{"guard.approach_frequency_radps",
-                        "is " + detail::fmt(g.approach_frequency) + "; must be in (0.1, 1000) rad/s"};
-    return std::nullopt;
-  }
-};
 
 /// Which limit bound a leg this tick (bit flags).
 enum GuardFlags : unsigned {
@@ -63,9 +37,9 @@ enum GuardFlags : unsigned {
 class WorkspaceGuard {
  public:
   WorkspaceGuard(const PlatformLimits& lim, const GuardParams& g, double dt) : lim_(lim), g_(g), dt_(dt) {
-    if (auto e = GuardParams::validate(g, lim)) throw PlatformParamError(*e);
-    lo_ = lim.leg_length_min + g.stroke_margin;
-    hi_ = lim.leg_length_max - g.stroke_margin;
+    if (auto e = GuardParams::validate(g, lim)) throw ConfigError(*e);
+    lo_ = g.usable_stroke_min(lim);
+    hi_ = g.usable_stroke_max(lim);
     a_brake_ = g.braking_fraction * lim.leg_acceleration_max;
     reset(LegVector::Constant(0.5 * (lo_ + hi_)));
   }

@@ -11,7 +11,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "motioncue/platform_model.hpp"
+#include "motioncue/param_error.hpp"
+#include "motioncue/types.hpp"
 
 namespace motioncue {
 
@@ -59,19 +60,8 @@ struct HydraulicParams {
     return valve_gain() * valve_rated_current * std::sqrt(supply_pressure) / piston_area;
   }
 
-  /// Checks every value; returns the first violation (key as "hydraulics.<key>").
+  /// Checks every value; returns the first violation (its field: the member's name).
   static std::optional<ParamError> validate(const HydraulicParams& p);
-};
-
-/// Thrown by HydraulicPlant's constructor on invalid parameters or settings.
-class HydraulicParamError : public std::invalid_argument {
- public:
-  explicit HydraulicParamError(ParamError e)
-      : std::invalid_argument(e.key + ": " + e.message), error_(std::move(e)) {}
-  const ParamError& error() const noexcept { return error_; }
-
- private:
-  ParamError error_;
 };
 
 inline std::optional<ParamError> HydraulicParams::validate(const HydraulicParams& p) {
@@ -80,52 +70,52 @@ inline std::optional<ParamError> HydraulicParams::validate(const HydraulicParams
   const auto need = [&](double v, const char* key, double scale, const char* unit,
                         const char* what) -> std::optional<ParamError> {
     if (positive(v)) return std::nullopt;
-    return ParamError{std::string("hydraulics.") + key,
+    return ParamError{key,
                       "is " + fmt(v * scale) + " " + unit + "; must be > 0 (" + what + ")"};
   };
-  if (auto e = need(p.supply_pressure, "supply_pressure_bar", 1e-5, "bar", "supply pressure")) return e;
+  if (auto e = need(p.supply_pressure, "supply_pressure", 1e-5, "bar", "supply pressure")) return e;
   if (p.supply_pressure > 1e8)
-    return ParamError{"hydraulics.supply_pressure_bar",
+    return ParamError{"supply_pressure",
                       "is " + fmt(p.supply_pressure * 1e-5) + " bar; must be <= 1000 bar"};
-  if (auto e = need(p.bulk_modulus, "bulk_modulus_bar", 1e-5, "bar", "effective oil bulk modulus")) return e;
+  if (auto e = need(p.bulk_modulus, "bulk_modulus", 1e-5, "bar", "effective oil bulk modulus")) return e;
   if (p.bulk_modulus < 1e8 || p.bulk_modulus > 3e9)
-    return ParamError{"hydraulics.bulk_modulus_bar",
+    return ParamError{"bulk_modulus",
                       "is " + fmt(p.bulk_modulus * 1e-5) +
                           " bar; must be in [1000, 30000] bar (mineral oil is about 14000-18000 bar, "
                           "less with hoses and air)"};
-  if (auto e = need(p.piston_area, "piston_area_cm2", 1e4, "cm²", "piston area")) return e;
-  if (auto e = need(p.total_volume, "total_volume_L", 1e3, "L", "oil volume of both chambers")) return e;
+  if (auto e = need(p.piston_area, "piston_area", 1e4, "cm²", "piston area")) return e;
+  if (auto e = need(p.total_volume, "total_volume", 1e3, "L", "oil volume of both chambers")) return e;
   if (!(std::isfinite(p.leakage) && p.leakage >= 0.0))
-    return ParamError{"hydraulics.leakage_Lpm_per_bar",
+    return ParamError{"leakage",
                       "is " + fmt(p.leakage * 6e4 * 1e5) + " L/min/bar; must be >= 0"};
-  if (auto e = need(p.valve_rated_flow, "valve_rated_flow_Lpm", 6e4, "L/min", "data-sheet rated flow")) return e;
-  if (auto e = need(p.valve_rated_pressure_drop, "valve_rated_pressure_drop_bar", 1e-5, "bar",
+  if (auto e = need(p.valve_rated_flow, "valve_rated_flow", 6e4, "L/min", "data-sheet rated flow")) return e;
+  if (auto e = need(p.valve_rated_pressure_drop, "valve_rated_pressure_drop", 1e-5, "bar",
                     "data-sheet pressure drop at rated flow"))
     return e;
   if (p.valve_rated_pressure_drop > p.supply_pressure)
-    return ParamError{"hydraulics.valve_rated_pressure_drop_bar",
+    return ParamError{"valve_rated_pressure_drop",
                       "is " + fmt(p.valve_rated_pressure_drop * 1e-5) +
                           " bar; must not exceed the supply pressure (" + fmt(p.supply_pressure * 1e-5) + " bar)"};
-  if (auto e = need(p.valve_rated_current, "valve_rated_current_mA", 1e3, "mA", "data-sheet rated current")) return e;
-  if (auto e = need(p.moving_mass, "moving_mass_kg", 1.0, "kg", "piston and rod")) return e;
+  if (auto e = need(p.valve_rated_current, "valve_rated_current", 1e3, "mA", "data-sheet rated current")) return e;
+  if (auto e = need(p.moving_mass, "moving_mass", 1.0, "kg", "piston and rod")) return e;
   if (!(std::isfinite(p.viscous_damping) && p.viscous_damping >= 0.0))
-    return ParamError{"hydraulics.viscous_damping_Ns_per_m",
+    return ParamError{"viscous_damping",
                       "is " + fmt(p.viscous_damping) + " N·s/m; must be >= 0"};
-  if (auto e = need(p.pump_flow_max, "pump_flow_max_Lpm", 6e4, "L/min", "pump rating")) return e;
-  if (auto e = need(p.pump_power_max, "pump_power_max_kW", 1e-3, "kW", "pump rating")) return e;
+  if (auto e = need(p.pump_flow_max, "pump_flow_max", 6e4, "L/min", "pump rating")) return e;
+  if (auto e = need(p.pump_power_max, "pump_power_max", 1e-3, "kW", "pump rating")) return e;
   if (!(std::isfinite(p.stroke_min) && std::isfinite(p.stroke_max) && p.stroke_min > 0.0 &&
         p.stroke_max > p.stroke_min))
-    return ParamError{"limits.leg_length_max_m",
+    return ParamError{"stroke_max",
                       "the stroke [" + fmt(p.stroke_min) + ", " + fmt(p.stroke_max) +
                           "] m is not a positive interval; it sets the actuator end stops"};
-  if (auto e = need(p.end_stop_stiffness, "end_stop_stiffness_N_per_m", 1.0, "N/m", "end-stop contact")) return e;
+  if (auto e = need(p.end_stop_stiffness, "end_stop_stiffness", 1.0, "N/m", "end-stop contact")) return e;
   if (!(std::isfinite(p.end_stop_damping) && p.end_stop_damping >= 0.0))
-    return ParamError{"hydraulics.end_stop_damping_Ns_per_m",
+    return ParamError{"end_stop_damping",
                       "is " + fmt(p.end_stop_damping) + " N·s/m; must be >= 0"};
   // The geometric volume swept by the piston over the stroke must fit in V_t.
   const double swept = p.piston_area * (p.stroke_max - p.stroke_min);
   if (p.total_volume < swept)
-    return ParamError{"hydraulics.total_volume_L",
+    return ParamError{"total_volume",
                       "is " + fmt(p.total_volume * 1e3) + " L; must be at least the swept volume A·stroke = " +
                           fmt(swept * 1e3) + " L (both chambers together hold A·stroke plus dead volume)"};
   return std::nullopt;

@@ -6,11 +6,12 @@
 /// fixed-step integrator for fast replays (PlantSettings, docs/hydraulics.md).
 ///
 /// Configuration time (constructor): validates, creates every solver object once; may
-/// throw HydraulicParamError or std::runtime_error. The loop (reset, step): noexcept, no
+/// throw ConfigError or std::runtime_error. The loop (reset, step): noexcept, no
 /// allocation, no I/O; each period returns a PlantStatus.
 
 #include <memory>
 
+#include "motioncue/hydraulics/plant_state.hpp"
 #include "motioncue/hydraulics/actuator_load.hpp"
 #include "motioncue/hydraulics/actuator_model.hpp"
 #include "motioncue/hydraulics/hydraulic_params.hpp"
@@ -18,27 +19,6 @@
 #include "motioncue/hydraulics/plant_status.hpp"
 
 namespace motioncue {
-
-/// The plant's state. The piston position is measured as the leg length (joint centre
-/// to joint centre), so x is the leg length.
-struct PlantState {
-  LegVector length = LegVector::Zero();    ///< m, x
-  LegVector velocity = LegVector::Zero();  ///< m/s, ẋ
-  LegVector pressure = LegVector::Zero();  ///< Pa, load pressure P_L (positive extends)
-};
-
-/// Solver work of the last period (all six actuators together).
-struct PlantStats {
-  long steps = 0;                 ///< internal integration steps
-  long rhs_evaluations = 0;       ///< right-hand-side evaluations (18 states each)
-  long jacobian_evaluations = 0;  ///< analytic Jacobian evaluations
-  long linear_solves = 0;         ///< Newton linear solves (CVODE) or implicit solves (trapezoidal)
-  long nonlinear_iterations = 0;  ///< Newton iterations (CVODE)
-  long error_test_failures = 0;   ///< rejected steps (CVODE)
-  bool reinitialised = false;     ///< CVodeReInit was called at the start of the period
-  double first_step = 0.0;        ///< s, first internal step of the period
-  double last_step = 0.0;         ///< s, last internal step of the period
-};
 
 class HydraulicPlant {
  public:

@@ -5,10 +5,11 @@
 /// values docs/hydraulics.md justifies) plus validate(); `[plant]` of a servo file
 /// (config/servo/default.toml, docs/config.md) sets them.
 
+#include <cmath>
 #include <optional>
 #include <string>
 
-#include "motioncue/platform_model.hpp"
+#include "motioncue/param_error.hpp"
 
 namespace motioncue {
 
@@ -105,41 +106,41 @@ inline std::optional<ParamError> PlantSettings::validate(const PlantSettings& s)
   using detail::fmt;
   const auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
   if (!in(s.relative_tolerance, 1e-14, 1e-2))
-    return ParamError{"plant.relative_tolerance", "is " + fmt(s.relative_tolerance) + "; must be in (1e-14, 1e-2]"};
+    return ParamError{"relative_tolerance", "is " + fmt(s.relative_tolerance) + "; must be in (1e-14, 1e-2]"};
   if (!in(s.position_tolerance, 0.0, 1e-3))
-    return ParamError{"plant.position_tolerance_m", "is " + fmt(s.position_tolerance) + "; must be in (0, 1e-3] m"};
+    return ParamError{"position_tolerance", "is " + fmt(s.position_tolerance) + "; must be in (0, 1e-3] m"};
   if (!in(s.velocity_tolerance, 0.0, 1e-1))
-    return ParamError{"plant.velocity_tolerance_mps",
+    return ParamError{"velocity_tolerance",
                       "is " + fmt(s.velocity_tolerance) + "; must be in (0, 0.1] m/s"};
   if (!in(s.pressure_tolerance, 0.0, 1e5))
-    return ParamError{"plant.pressure_tolerance_bar",
+    return ParamError{"pressure_tolerance",
                       "is " + fmt(s.pressure_tolerance * 1e-5) + "; must be in (0, 1] bar"};
   if (!(s.max_steps_per_period >= 1 && s.max_steps_per_period <= 100000))
-    return ParamError{"plant.max_steps_per_period",
+    return ParamError{"max_steps_per_period",
                       "is " + std::to_string(s.max_steps_per_period) + "; must be in [1, 100000]"};
   if (!in(s.initial_step, 0.0, 1e-2))
-    return ParamError{"plant.initial_step_us", "is " + fmt(s.initial_step * 1e6) + "; must be in (0, 10000] µs"};
+    return ParamError{"initial_step", "is " + fmt(s.initial_step * 1e6) + "; must be in (0, 10000] µs"};
   if (!in(s.rk4_step, 0.0, 1e-2))
-    return ParamError{"plant.rk4_step_us", "is " + fmt(s.rk4_step * 1e6) + "; must be in (0, 10000] µs"};
+    return ParamError{"rk4_step", "is " + fmt(s.rk4_step * 1e6) + "; must be in (0, 10000] µs"};
   if (!in(s.trapezoidal_step, 0.0, 1e-2))
-    return ParamError{"plant.trapezoidal_step_us",
+    return ParamError{"trapezoidal_step",
                       "is " + fmt(s.trapezoidal_step * 1e6) + "; must be in (0, 10000] µs"};
   if (!in(s.orifice_transition_pressure, 0.0, 1e6))
-    return ParamError{"plant.orifice_transition_pressure_bar",
+    return ParamError{"orifice_transition_pressure",
                       "is " + fmt(s.orifice_transition_pressure * 1e-5) + "; must be in (0, 10] bar"};
   if (!in(s.sign_transition_current, 0.0, 1e-3))
-    return ParamError{"plant.sign_transition_current_mA",
+    return ParamError{"sign_transition_current",
                       "is " + fmt(s.sign_transition_current * 1e3) + "; must be in (0, 1] mA"};
   if (!in(s.pressure_saturation_ratio, 0.0, 1.0))
-    return ParamError{"plant.pressure_saturation_ratio",
+    return ParamError{"pressure_saturation_ratio",
                       "is " + fmt(s.pressure_saturation_ratio) + "; must be in (0, 1]"};
   if (!(std::isfinite(s.supply_pressure_low_ratio) && s.supply_pressure_low_ratio >= 0.0 &&
         s.supply_pressure_low_ratio < 1.0))
-    return ParamError{"plant.supply_pressure_low_ratio",
+    return ParamError{"supply_pressure_low_ratio",
                       "is " + fmt(s.supply_pressure_low_ratio) + "; must be in [0, 1)"};
   if (s.linear_solver == PlantLinearSolver::Band && s.load_model == LoadModel::Coupled &&
       s.integrator == PlantIntegrator::Cvode)
-    return ParamError{"plant.linear_solver",
+    return ParamError{"linear_solver",
                       "is \"band\"; the coupled load model couples all six legs, use \"block\" or \"dense\""};
   return std::nullopt;
 }

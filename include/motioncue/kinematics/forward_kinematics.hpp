@@ -12,28 +12,10 @@
 
 #include <Eigen/LU>
 
+#include "motioncue/kinematics/fk_result.hpp"
 #include "motioncue/kinematics/jacobian.hpp"
 
 namespace motioncue {
-
-enum class FkStatus {
-  Converged,     ///< residual and step below tolerance
-  NotConverged,  ///< iteration limit or divergence: the leg lengths may have no solution
-  NearSingular,  ///< converged, but J is close to singular: the pose is ill-determined
-  JumpedBranch,  ///< converged to a different assembly mode (det J changed sign) or too far
-  InvalidInput,  ///< a leg length is not finite or not positive
-};
-
-inline const char* to_string(FkStatus s) noexcept {
-  switch (s) {
-    case FkStatus::Converged: return "converged";
-    case FkStatus::NotConverged: return "not_converged";
-    case FkStatus::NearSingular: return "near_singular";
-    case FkStatus::JumpedBranch: return "jumped_branch";
-    case FkStatus::InvalidInput: return "invalid_input";
-  }
-  return "unknown";
-}
 
 struct FkSettings {
   int max_iterations = 30;
@@ -41,16 +23,6 @@ struct FkSettings {
   double step_tolerance = 1e-12;      ///< m and rad, max |δ|
   /// Reciprocal condition estimate of the scaled J below which the pose is near-singular.
   double singular_rcond = 1e-6;
-};
-
-struct FkResult {
-  FkStatus status = FkStatus::NotConverged;
-  int iterations = 0;
-  double residual = std::numeric_limits<double>::infinity();  ///< m, max |L(pose) − L*|
-  /// Conditioning of the scaled J at the solution: the LU pivot ratio min|u_ii|/max|u_ii|,
-  /// replaced by the reciprocal condition estimate (‖J‖₁‖J⁻¹‖₁)⁻¹ when the ratio is below 1e-2.
-  double rcond = 0.0;
-  bool ok() const noexcept { return status == FkStatus::Converged; }
 };
 
 /// Solves for `out` starting from `guess`. `out` may alias `guess`.

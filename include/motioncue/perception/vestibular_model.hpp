@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 
+#include "motioncue/perception/perceived.hpp"
 #include "motioncue/cueing/lti_filter.hpp"
 #include "motioncue/types.hpp"
 
@@ -30,12 +31,6 @@ struct CanalParams {
   Vector3 T_s = Vector3::Constant(0.1);      ///< s
   Vector3 T_a = Vector3::Constant(30.0);     ///< s
   Vector3 threshold = Vector3(3.6, 3.0, 2.6) * (M_PI / 180.0);  ///< δ_TH, rad/s
-};
-
-/// Perceived specific force (m/s²) and angular rate (rad/s), head axes.
-struct Perceived {
-  Vector3 f = Vector3::Zero();
-  Vector3 w = Vector3::Zero();
 };
 
 inline ContinuousLti<2, 1> otolith_lti(double tau_L, double tau_s, double tau_a, double K) {

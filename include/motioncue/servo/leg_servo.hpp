@@ -24,11 +24,11 @@ namespace motioncue {
 
 class LegServo {
  public:
-  /// `servo` and `hydraulics` must be valid (their validate()); throws std::invalid_argument
-  /// otherwise. Configuration time.
+  /// `servo` and `hydraulics` must be valid (their validate()); throws ConfigError naming the
+  /// field otherwise. Configuration time.
   LegServo(const ServoParams& servo, const HydraulicParams& hydraulics) : s_(servo), h_(hydraulics) {
-    if (auto e = ServoParams::validate(servo)) throw std::invalid_argument(e->key + ": " + e->message);
-    if (auto e = HydraulicParams::validate(hydraulics)) throw std::invalid_argument(e->key + ": " + e->message);
+    if (auto e = ServoParams::validate(servo)) throw ConfigError(*e);
+    if (auto e = HydraulicParams::validate(hydraulics)) throw ConfigError(*e);
     K_ = hydraulics.valve_gain();
     compressibility_ = hydraulics.total_volume / (4.0 * hydraulics.bulk_modulus);
   }

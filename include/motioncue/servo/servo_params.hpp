@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "motioncue/platform_model.hpp"
+#include "motioncue/param_error.hpp"
 
 namespace motioncue {
 
@@ -31,13 +31,13 @@ struct ServoParams {
     using detail::fmt;
     const auto ok = [](double v) { return std::isfinite(v) && v >= 0.0; };
     if (!(std::isfinite(p.kp) && p.kp > 0.0))
-      return ParamError{"pid.proportional_gain_mA_per_mm",
+      return ParamError{"kp",
                         "is " + fmt(p.kp) + " A/m; must be > 0 (a position servo needs a proportional gain)"};
-    if (!ok(p.ki)) return ParamError{"pid.integral_gain_mA_per_mm_s", "is " + fmt(p.ki) + " A/(m·s); must be >= 0"};
-    if (!ok(p.kd)) return ParamError{"pid.derivative_gain_mA_s_per_mm", "is " + fmt(p.kd) + " A·s/m; must be >= 0"};
+    if (!ok(p.ki)) return ParamError{"ki", "is " + fmt(p.ki) + " A/(m·s); must be >= 0"};
+    if (!ok(p.kd)) return ParamError{"kd", "is " + fmt(p.kd) + " A·s/m; must be >= 0"};
     if (!(std::isfinite(p.derivative_filter_time) && p.derivative_filter_time > 0.0 &&
           p.derivative_filter_time <= 1.0))
-      return ParamError{"pid.derivative_filter_ms",
+      return ParamError{"derivative_filter_time",
                         "is " + fmt(p.derivative_filter_time * 1e3) + " ms; must be in (0, 1000] ms"};
     return std::nullopt;
   }

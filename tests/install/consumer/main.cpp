@@ -1,7 +1,7 @@
 // Loads the installed default platform and checks an IK/FK round trip.
 #include <cstdio>
 
-#include <motioncue/io/platform_config.hpp>
+#include <motioncue/config/platform_config.hpp>
 #include <motioncue/kinematics/forward_kinematics.hpp>
 
 int main(int argc, char** argv) {

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// Everything the Engine needs, as one value: the platform, the actuators (and the twin's),
+/// the servo, the washout, the vehicle, the guard, the tick and whether the plant runs.
+/// Plain structs: build it in code, or load it from the engine TOML with
+/// motioncue/config/engine_config.hpp (EngineConfig is an EngineParams plus the files it
+/// came from). The Engine takes it by value and never reads a file.
+
+#include <optional>
+
+#include "motioncue/cueing/washout_params.hpp"
+#include "motioncue/engine/guard_params.hpp"
+#include "motioncue/hydraulics/hydraulic_params.hpp"
+#include "motioncue/platform_params.hpp"
+#include "motioncue/servo/servo_config.hpp"
+#include "motioncue/vehicle/vehicle_params.hpp"
+
+namespace motioncue {
+
+struct EngineParams {
+  PlatformParams platform;
+  HydraulicParams hydraulics;            ///< the actuators as the servo's model knows them
+  /// The digital twin's actuators when they differ from `hydraulics` (the `[twin]` table:
+  /// "what if the real valve is 10 % weaker?"); empty: the twin is the model. The servo's
+  /// feedforward keeps using `hydraulics`.
+  std::optional<HydraulicParams> twin_hydraulics;
+  ServoConfig servo;                     ///< PID, feedforward and the plant's numerical settings
+  WashoutParams washout;
+  VehicleParams vehicle;
+  GuardParams guard;
+  double dt = 1e-3;                      ///< s, the tick (1 kHz)
+  /// true: the hydraulic plant runs (a digital twin: actual lengths from the plant);
+  /// false: commanded lengths and feedforward forces only (a real motion base).
+  bool plant_enabled = true;
+
+  /// The hydraulic parameters the plant integrates.
+  const HydraulicParams& plant_hydraulics() const noexcept { return twin_hydraulics ? *twin_hydraulics : hydraulics; }
+};
+
+}  // namespace motioncue

@@ -1,0 +1,108 @@
+#include "motioncue/config/csv_table.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace motioncue {
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r')) ++a;
+  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = line.find(',', start);
+    out.push_back(trim(std::string_view(line).substr(start, c == std::string::npos ? std::string::npos : c - start)));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+
+bool blank(const std::string& s) { return s.find_first_not_of(" \t\r") == std::string::npos; }
+
+}  // namespace
+
+CsvTable CsvTable::read(std::istream& in, std::string source) {
+  CsvTable t;
+  t.source_ = std::move(source);
+  std::string line;
+  int lineno = 0;
+  // Header: the first non-blank line that is not a '#' comment.
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (blank(line) || line[0] == '#') continue;
+    t.header_ = split(line);
+    break;
+  }
+  if (t.header_.empty())
+    throw ConfigError(t.source_, 0, "", "empty input: expected a header row of column names");
+  for (std::size_t i = 0; i < t.header_.size(); ++i) {
+    if (t.header_[i].empty())
+      throw ConfigError(t.source_, lineno, "", "header column " + std::to_string(i + 1) + " has no name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (t.header_[j] == t.header_[i])
+        throw ConfigError(t.source_, lineno, t.header_[i], "column name appears twice in the header");
+  }
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (blank(line) || line[0] == '#') continue;
+    auto cells = split(line);
+    if (cells.size() != t.header_.size())
+      throw ConfigError(t.source_, lineno, "",
+                        "row " + std::to_string(t.line_.size() + 1) + " has " + std::to_string(cells.size()) +
+                            " cells; the header has " + std::to_string(t.header_.size()));
+    for (auto& c : cells) t.cells_.push_back(std::move(c));
+    t.line_.push_back(lineno);
+  }
+  return t;
+}
+
+int CsvTable::find(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return int(i);
+  return -1;
+}
+
+int CsvTable::require(std::string_view name) const {
+  const int c = find(name);
+  if (c >= 0) return c;
+  std::string have;
+  for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
+  throw ConfigError(source_, 1, std::string(name), "missing column; the header has: " + have);
+}
+
+std::string_view CsvTable::cell(std::size_t row, int column) const {
+  return cells_[row * header_.size() + std::size_t(column)];
+}
+
+double CsvTable::number(std::size_t row, int column) const {
+  const std::string& s = cells_[row * header_.size() + std::size_t(column)];
+  const auto bad = [&](const std::string& why) {
+    return ConfigError(source_, line_[row], header_[std::size_t(column)],
+                       "row " + std::to_string(row + 1) + ": '" + s + "' " + why);
+  };
+  if (s.empty()) throw bad("is empty; expected a number");
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE) throw bad("is not a number");
+  if (!std::isfinite(v)) throw bad("is not finite; expected a finite number");
+  return v;
+}
+
+std::vector<double> CsvTable::numbers(std::string_view name) const {
+  const int c = require(name);
+  std::vector<double> v(rows());
+  for (std::size_t r = 0; r < rows(); ++r) v[r] = number(r, c);
+  return v;
+}
+
+}  // namespace motioncue

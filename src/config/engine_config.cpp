@@ -1,0 +1,113 @@
+#include "motioncue/config/engine_config.hpp"
+
+#include <cmath>
+
+#include "motioncue/config/config_paths.hpp"
+#include "readers.hpp"
+
+namespace motioncue {
+
+namespace fs = std::filesystem;
+
+fs::path default_engine_config_path() { return default_config_file("motioncue.toml"); }
+
+namespace io {
+
+EngineConfig read_engine(const TomlFile& f) {
+  f.root({});
+  f.allow_tables({"files", "engine", "guard", "twin", "daemon"});  // [daemon]: the daemon's own (daemon_config.hpp)
+  EngineConfig c;
+  c.file = f.path();
+  const fs::path dir = f.directory();
+  {
+    auto s = f.section("files", {"platform", "cueing", "vehicle", "servo"});
+    const auto path_of = [&](const char* key) {
+      const fs::path p = s.string(key);
+      const fs::path full = p.is_absolute() ? p : dir / p;
+      if (!fs::is_regular_file(full))
+        s.fail(key, "names \"" + p.string() + "\", which does not exist (looked for " + full.string() + ")");
+      return full;
+    };
+    c.platform_file = path_of("platform");
+    c.cueing_file = path_of("cueing");
+    c.vehicle_file = path_of("vehicle");
+    c.servo_file = path_of("servo");
+  }
+  {
+    auto s = f.section("engine", {"tick_rate_Hz", "plant"});
+    const double rate = s.optional_number("tick_rate_Hz", Range::closed(100.0, 10000.0)).value_or(1000.0);
+    c.dt = 1.0 / rate;
+    c.plant_enabled = s.optional_choice("plant", {"on", "off"}).value_or("on") == "on";
+  }
+  {
+    auto s = f.section("guard", {"stroke_margin_m", "braking_fraction", "tracking_frequency_radps",
+                                 "approach_frequency_radps"}, false);
+    c.guard.stroke_margin = s.optional_number("stroke_margin_m", Range::non_negative()).value_or(c.guard.stroke_margin);
+    c.guard.braking_fraction = s.optional_number("braking_fraction", Range::positive()).value_or(c.guard.braking_fraction);
+    c.guard.tracking_frequency =
+        s.optional_number("tracking_frequency_radps", Range::positive()).value_or(c.guard.tracking_frequency);
+    c.guard.approach_frequency =
+        s.optional_number("approach_frequency_radps", Range::positive()).value_or(c.guard.approach_frequency);
+  }
+  // Each named file parsed once: the platform file gives the platform and the actuators.
+  {
+    const TomlFile pf(c.platform_file);
+    c.platform = read_platform(pf);
+    c.hydraulics = read_hydraulics(pf, c.platform);
+  }
+  {
+    // [twin]: the simulated actuators differ from the servo's model by these factors.
+    auto s = f.section("twin", {"valve_flow_factor", "bulk_modulus_factor", "leakage_factor", "moving_mass_factor",
+                                "viscous_damping_factor"},
+                       false);
+    HydraulicParams t = c.hydraulics;
+    bool any = false;
+    // Each factor binds to the field it scales, so that the scaled value's error is
+    // reported at the factor's line.
+    const auto scale = [&](const char* key, const char* field, double& v) {
+      if (const auto k = s.as(field).optional_number(key, Range::open_closed(0.0, 10.0))) {
+        v *= *k;
+        any = true;
+      }
+    };
+    scale("valve_flow_factor", "valve_rated_flow", t.valve_rated_flow);
+    scale("bulk_modulus_factor", "bulk_modulus", t.bulk_modulus);
+    scale("leakage_factor", "leakage", t.leakage);
+    scale("moving_mass_factor", "moving_mass", t.moving_mass);
+    scale("viscous_damping_factor", "viscous_damping", t.viscous_damping);
+    if (any) {
+      if (auto e = HydraulicParams::validate(t)) {
+        e->message = "gives the twin an invalid actuator: " + e->field + " " + e->message;
+        f.fail_field(*e);
+      }
+      c.twin_hydraulics = t;
+    }
+  }
+  c.servo = read_servo(TomlFile(c.servo_file));
+  c.vehicle = read_vehicle(TomlFile(c.vehicle_file));
+  {
+    const TomlFile cf(c.cueing_file);
+    bool gravity_given = false;
+    c.washout = read_washout(cf, &gravity_given);
+    // Not given in the cueing file (its 9.81 is a default): the platform's applies.
+    if (!gravity_given) {
+      c.washout.gravity = c.platform.gravity;
+    } else if (std::abs(c.washout.gravity - c.platform.gravity) > 1e-9) {
+      cf.fail_field(ParamError{"reference.gravity", "is " + detail::fmt(c.washout.gravity) +
+                                                        "; must equal the platform's [environment] gravity_mps2 = " +
+                                                        detail::fmt(c.platform.gravity) + " (" +
+                                                        c.platform_file.string() + ")"});
+    }
+  }
+  if (auto e = GuardParams::validate(c.guard, c.platform.limits)) f.fail_field(*e);
+  return c;
+}
+
+}  // namespace io
+
+EngineConfig load_engine_config(const fs::path& file) {
+  const io::TomlFile f(file);
+  return io::read_engine(f);
+}
+
+}  // namespace motioncue
