@@ -4,6 +4,10 @@ add_library(motioncue_core STATIC
   core/vehicle/half_car.cpp
   core/vehicle/scenario.cpp
   core/hydraulics/hydraulic_plant.cpp
+  core/hydraulics/plant_cvode.cpp
+  core/hydraulics/plant_block_solver.cpp
+  core/hydraulics/plant_rk4.cpp
+  core/hydraulics/plant_trapezoidal.cpp
   core/engine/engine.cpp
 )
 add_library(motioncue::core ALIAS motioncue_core)
@@ -28,6 +32,7 @@ add_library(motioncue_config STATIC
   config/engine_config.cpp
   config/csv_table.cpp
   config/config_paths.cpp
+  config/loaders.cpp
 )
 add_library(motioncue::config ALIAS motioncue_config)
 set_target_properties(motioncue_config PROPERTIES EXPORT_NAME config)
@@ -84,7 +89,7 @@ if(MOTIONCUE_BUILD_DAEMON)
   # Every user of the generated types needs -fno-strict-aliasing (docs/lcm.md; tested).
   target_compile_options(motioncue_lcmtypes INTERFACE -fno-strict-aliasing)
 
-  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp daemon/daemon.cpp
+  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp daemon/daemon.cpp daemon/receive_thread.cpp daemon/realtime_thread.cpp daemon/publish_thread.cpp
                                       daemon/lcm_log.cpp)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(motioncue_daemon PUBLIC motioncue_core motioncue_config motioncue_tools motioncue_lcmtypes

@@ -23,6 +23,7 @@ if(MOTIONCUE_BUILD_TESTS)
     config/test_platform_config.cpp
     config/test_csv_table.cpp
     config/test_cueing_config.cpp
+    config/test_engine_config.cpp
     cueing/test_lti_filter.cpp
     cueing/test_scaling.cpp
     cueing/test_euler_rates.cpp

@@ -45,7 +45,7 @@ CsvTable read_stdin() { return CsvTable::read(std::cin, "stdin"); }
 
 Vector6 row6(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) {
   Vector6 v;
-  for (int k = 0; k < 6; ++k) v(k) = t.number(r, c[std::size_t(k)]);
+  for (int k = 0; k < kPoseAxes; ++k) v(k) = t.number(r, c[std::size_t(k)]);
   return v;
 }
 
@@ -53,7 +53,7 @@ Vector6 row6(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) {
 // (a pose far outside any platform's reach has no meaningful legs, forces or numbers).
 Vector6 pose_row(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) {
   const Vector6 q = row6(t, r, c);
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kPoseAxes; ++k) {
     const double lim = k < 3 ? 10.0 : 2 * M_PI;
     if (!(std::abs(q(k)) <= lim)) {
       char b[160];
@@ -67,7 +67,7 @@ Vector6 pose_row(const CsvTable& t, std::size_t r, const std::array<int, 6>& c) 
 
 std::array<int, 6> cols(const CsvTable& t, const char* const names[6]) {
   std::array<int, 6> c{};
-  for (int k = 0; k < 6; ++k) c[std::size_t(k)] = t.require(names[k]);
+  for (int k = 0; k < kPoseAxes; ++k) c[std::size_t(k)] = t.require(names[k]);
   return c;
 }
 
@@ -76,7 +76,7 @@ void ik(const std::string& platform) {
   const CsvTable t = read_stdin();
   const auto pc = cols(t, kPoseCols);
   std::ostringstream out;  // written only when every row parsed: no half output
-  for (int i = 0; i < 6; ++i) out << leg_col(i, "length_m") << ",";
+  for (int i = 0; i < int(kLegs); ++i) out << leg_col(i, "length_m") << ",";
   out << "in_workspace,stroke_margin_m,limiting,jacobian_condition\n";
   const double scale = characteristic_length(model);
   char buf[64];
@@ -86,7 +86,7 @@ void ik(const std::string& platform) {
     leg_geometry(model, pose, geo);
     const WorkspaceCheck w = check_workspace(model, pose);
     const JacobianConditioning jc = conditioning(jacobian(geo), scale);
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < int(kLegs); ++i) {
       std::snprintf(buf, sizeof buf, "%.15g,", geo.length[i]);
       out << buf;
     }
@@ -102,7 +102,7 @@ int fk(const std::string& platform) {
   const PlatformModel model = load_checked_platform(platform);
   const CsvTable t = read_stdin();
   std::array<int, 6> lc{};
-  for (int i = 0; i < 6; ++i) lc[std::size_t(i)] = t.require(leg_col(i, "length_m"));
+  for (int i = 0; i < int(kLegs); ++i) lc[std::size_t(i)] = t.require(leg_col(i, "length_m"));
   std::ostringstream out;
   out << "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,status,iterations,residual_m,in_workspace,stroke_margin_m,limiting\n";
   FkSettings s;
@@ -146,7 +146,7 @@ void id(const std::string& platform) {
   const CsvTable t = read_stdin();
   const auto pc = cols(t, kPoseCols), vc = cols(t, kTwistCols), ac = cols(t, kAccCols);
   std::ostringstream out;
-  for (int i = 0; i < 6; ++i) out << leg_col(i, "force_N") << ",";
+  for (int i = 0; i < int(kLegs); ++i) out << leg_col(i, "force_N") << ",";
   out << "in_workspace,stroke_margin_m,limiting\n";
   int outside = 0;
   InverseDynamicsData data;
@@ -160,7 +160,7 @@ void id(const std::string& platform) {
     if (!inverse_dynamics(model, m, ExternalWrench{}, data, res))
       throw ConfigError("stdin", t.line_of(r), "", "row " + std::to_string(r + 1) +
                                                        ": the pose is singular; no finite leg forces exist");
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < int(kLegs); ++i) {
       std::snprintf(buf, sizeof buf, "%.10g,", res.force[i]);
       out << buf;
     }
@@ -215,7 +215,7 @@ void workspace(const std::string& platform, const std::string& out_dir) {
   std::printf("excursions from neutral along each axis (the other five at neutral):\n");
   std::printf("  %-10s %12s %12s   %s\n", "axis", "negative", "positive", "limited by (negative | positive)");
   const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kPoseAxes; ++k) {
     const bool lin = k < 3;
     const double f = lin ? 1.0 : 180.0 / M_PI;
     std::printf("  %-10s %+10.4f %-1s %+10.4f %-1s  %s leg %d | %s leg %d\n",

@@ -13,6 +13,8 @@ namespace motioncue {
 
 /// Number of legs of a Stewart platform.
 inline constexpr std::size_t kLegs = 6;
+/// Number of pose coordinates: x, y, z, roll, pitch, yaw.
+inline constexpr int kPoseAxes = 6;
 
 using Vector3 = Eigen::Matrix<double, 3, 1>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;

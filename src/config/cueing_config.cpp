@@ -84,9 +84,4 @@ WashoutParams read_washout(const TomlFile& f, bool* gravity_given) {
 
 }  // namespace io
 
-WashoutParams load_washout_params(const std::filesystem::path& file) {
-  const io::TomlFile f(file);
-  return io::read_washout(f);
-}
-
 }  // namespace motioncue

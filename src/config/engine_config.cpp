@@ -105,9 +105,4 @@ EngineConfig read_engine(const TomlFile& f) {
 
 }  // namespace io
 
-EngineConfig load_engine_config(const fs::path& file) {
-  const io::TomlFile f(file);
-  return io::read_engine(f);
-}
-
 }  // namespace motioncue

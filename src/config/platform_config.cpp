@@ -73,11 +73,6 @@ PlatformParams read_platform(const TomlFile& f) {
 
 }  // namespace io
 
-PlatformParams load_platform_params(const std::filesystem::path& file) {
-  const io::TomlFile f(file);
-  return io::read_platform(f);
-}
-
 PlatformModel load_platform(const std::filesystem::path& file) {
   return PlatformModel(load_platform_params(file));
 }

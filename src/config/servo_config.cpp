@@ -70,9 +70,4 @@ ServoConfig read_servo(const TomlFile& f) {
 
 }  // namespace io
 
-ServoConfig load_servo_config(const std::filesystem::path& file) {
-  const io::TomlFile f(file);
-  return io::read_servo(f);
-}
-
 }  // namespace motioncue

@@ -1,5 +1,7 @@
 #include "toml_reader.hpp"
 
+#include "motioncue/config/parse_count.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -476,3 +478,7 @@ Matrix3 TomlSection::mat3(std::string_view key) const {
 }
 
 }  // namespace motioncue::io
+
+namespace motioncue {
+long toml_parse_count(const std::filesystem::path& file) { return io::TomlFile::parse_count(file); }
+}  // namespace motioncue

@@ -52,9 +52,4 @@ VehicleParams read_vehicle(const TomlFile& f) {
 
 }  // namespace io
 
-VehicleParams load_vehicle_params(const std::filesystem::path& file) {
-  const io::TomlFile f(file);
-  return io::read_vehicle(f);
-}
-
 }  // namespace motioncue

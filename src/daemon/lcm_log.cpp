@@ -49,7 +49,7 @@ LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& param
         c.state = BaseState(m.state);
         c.cue_gain = m.cue_gain;
         c.plant_on = m.plant_on != 0;
-        for (int i = 0; i < 6; ++i) {
+        for (int i = 0; i < int(kLegs); ++i) {
           c.length[i] = m.length_m[i];
           c.velocity[i] = m.velocity_mps[i];
           c.force[i] = m.force_N[i];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motioncue/platform_model.hpp"
+#include "motioncue/smoothstep.hpp"
 
 namespace motioncue {
 
@@ -21,8 +22,7 @@ void MotionCore::reset() noexcept {
   ramp_from_ = ramp_to_ = park_;
   ramp_elapsed_ = ramp_duration_ = 1.0;
   ramp_done_ = true;
-  have_distinct_ = false;
-  derived_dw_.setZero();
+  angular_acceleration_.reset();
 }
 
 bool MotionCore::at_park() const noexcept {
@@ -38,17 +38,14 @@ void MotionCore::start_ramp(const LegVector& to, double duration) noexcept {
   ramp_done_ = false;
 }
 
-// Minimum-jerk profile s(u) = 10u³ − 15u⁴ + 6u⁵, rest to rest.
+// Minimum-jerk profile, rest to rest.
 LegState MotionCore::ramp_point() const noexcept {
-  const double T = ramp_duration_, u = std::clamp(ramp_elapsed_ / T, 0.0, 1.0);
-  const double s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-  const double ds = 30.0 * u * u * (1.0 - u) * (1.0 - u) / T;
-  const double dds = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T);
+  const SmoothstepPoint s = quintic_smoothstep(ramp_elapsed_, ramp_duration_);
   const LegVector d = ramp_to_ - ramp_from_;
   LegState p;
-  p.length = ramp_from_ + s * d;
-  p.velocity = ds * d;
-  p.acceleration = dds * d;
+  p.length = ramp_from_ + s.value * d;
+  p.velocity = s.rate * d;
+  p.acceleration = s.acceleration * d;
   return p;
 }
 
@@ -65,12 +62,7 @@ EngineStatus MotionCore::step(BaseState state, double cue_gain, const VehicleSta
     last_state_ = state;
   }
   // The vehicle's angular acceleration, from the distinct samples.
-  if (have_sample && sample.finite() && (!have_distinct_ || sample.time > last_distinct_.time)) {
-    if (sample.has_angular_acceleration) derived_dw_ = sample.dw_IV_V;
-    else if (have_distinct_) derived_dw_ = (sample.w_IV_V - last_distinct_.w_IV_V) / (sample.time - last_distinct_.time);
-    last_distinct_ = sample;
-    have_distinct_ = true;
-  }
+  if (have_sample) angular_acceleration_.update(sample);
   switch (state) {
     case BaseState::Engaged: {
       // Blend the held sample with rest by the cue gain.
@@ -79,7 +71,7 @@ EngineStatus MotionCore::step(BaseState state, double cue_gain, const VehicleSta
       v.time = have_sample ? sample.time : 0.0;
       v.a_IVo_V = g * sample.a_IVo_V;
       v.w_IV_V = g * sample.w_IV_V;
-      v.dw_IV_V = g * derived_dw_;
+      v.dw_IV_V = g * angular_acceleration_.value();
       v.has_angular_acceleration = true;
       v.roll = g * sample.roll;
       v.pitch = g * sample.pitch;

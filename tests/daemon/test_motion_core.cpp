@@ -1,6 +1,7 @@
 // What the platform does in each state: the engage and park ramps, the fades, determinism.
 #include <catch2/catch.hpp>
 
+#include "motioncue/config/parse_count.hpp"
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/input_conditioner.hpp"
 #include "motioncue/daemon/motion_core.hpp"
@@ -169,4 +170,17 @@ TEST_CASE("daemon params: each check names its key; the four channels must diffe
   e = DaemonParams::validate(d, ec);
   REQUIRE(e);
   CHECK(e->field == "park_length");
+}
+
+TEST_CASE("daemon config: the engine file and its [daemon] table come from one parse of each file", "[daemon][config]") {
+  const DaemonConfig first = load_daemon_config(test::config_dir() / "motioncue.toml");
+  const EngineConfig& c = first.engine;
+  const std::vector<std::filesystem::path> files{c.file, c.platform_file, c.cueing_file, c.vehicle_file, c.servo_file};
+  std::vector<long> before;
+  for (const auto& f : files) before.push_back(toml_parse_count(f));
+  (void)load_daemon_config(test::config_dir() / "motioncue.toml");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    INFO(files[i]);
+    CHECK(toml_parse_count(files[i]) - before[i] == 1);
+  }
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "motioncue/detail/enum_name.hpp"
 #include "motioncue/kinematics/pose.hpp"
 
 namespace motioncue {
@@ -19,12 +20,7 @@ enum class WashoutStatus : std::uint8_t {
 };
 
 inline const char* to_string(WashoutStatus s) noexcept {
-  switch (s) {
-    case WashoutStatus::Ok: return "ok";
-    case WashoutStatus::InputRejected: return "input_rejected";
-    case WashoutStatus::InputLimited: return "input_limited";
-  }
-  return "unknown";
+  return detail::enum_name(s, {"ok", "input_rejected", "input_limited"});
 }
 
 /// Everything one step produces. Positions are displacements from neutral, in {B}.

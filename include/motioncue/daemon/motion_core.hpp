@@ -13,6 +13,7 @@
 #include "motioncue/daemon/daemon_params.hpp"
 #include "motioncue/daemon/motion_base_state_machine.hpp"
 #include "motioncue/engine/engine.hpp"
+#include "motioncue/vehicle/angular_acceleration.hpp"
 
 namespace motioncue {
 
@@ -49,9 +50,7 @@ class MotionCore {
   bool ramp_done_ = true;
   // The vehicle's angular acceleration from distinct samples (the blended input then
   // carries it, scaled by the gain).
-  VehicleState last_distinct_;
-  bool have_distinct_ = false;
-  Vector3 derived_dw_ = Vector3::Zero();
+  AngularAccelerationEstimate angular_acceleration_;
 };
 
 }  // namespace motioncue

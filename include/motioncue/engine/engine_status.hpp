@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "motioncue/detail/enum_name.hpp"
+
 namespace motioncue {
 
 /// Conditions of one tick (bit flags).
@@ -39,17 +41,7 @@ enum class EngineCode : std::uint8_t {
 };
 
 inline const char* to_string(EngineCode c) noexcept {
-  switch (c) {
-    case EngineCode::Ok: return "ok";
-    case EngineCode::InputLimited: return "input_limited";
-    case EngineCode::GuardActive: return "guard_active";
-    case EngineCode::Saturated: return "saturated";
-    case EngineCode::InputRejected: return "input_rejected";
-    case EngineCode::FkFailed: return "fk_failed";
-    case EngineCode::DynamicsSingular: return "dynamics_singular";
-    case EngineCode::PlantFailed: return "plant_failed";
-  }
-  return "unknown";
+  return detail::enum_name(c, {"ok", "input_limited", "guard_active", "saturated", "input_rejected", "fk_failed", "dynamics_singular", "plant_failed"});
 }
 
 struct EngineStatus {

@@ -70,7 +70,7 @@ inline bool coupled_actuator_load(const PlatformModel& model, const PlatformPose
   const LegVector F0 = d.result.force;
   leg_state(model, m, d.geo, d.legs);
   d.b = d.legs.acceleration;  // L̈ at zero platform acceleration: L̈ = J·a + b
-  for (Eigen::Index k = 0; k < 6; ++k) {
+  for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k) {
     m.acceleration.setZero();
     m.acceleration[k] = 1.0;
     if (!inverse_dynamics(model, m, ext, d.id, d.result)) return false;

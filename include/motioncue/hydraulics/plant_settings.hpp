@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "motioncue/detail/enum_name.hpp"
 #include "motioncue/param_error.hpp"
 
 namespace motioncue {
@@ -83,20 +84,10 @@ struct PlantSettings {
 };
 
 inline const char* to_string(PlantIntegrator i) noexcept {
-  switch (i) {
-    case PlantIntegrator::Cvode: return "cvode";
-    case PlantIntegrator::Rk4: return "rk4";
-    case PlantIntegrator::Trapezoidal: return "trapezoidal";
-  }
-  return "unknown";
+  return detail::enum_name(i, {"cvode", "rk4", "trapezoidal"});
 }
 inline const char* to_string(PlantLinearSolver l) noexcept {
-  switch (l) {
-    case PlantLinearSolver::Block: return "block";
-    case PlantLinearSolver::Dense: return "dense";
-    case PlantLinearSolver::Band: return "band";
-  }
-  return "unknown";
+  return detail::enum_name(l, {"block", "dense", "band"});
 }
 inline const char* to_string(LoadModel m) noexcept {
   return m == LoadModel::Reference ? "reference" : "coupled";

@@ -4,6 +4,8 @@
 
 #include <limits>
 
+#include "motioncue/detail/enum_name.hpp"
+
 namespace motioncue {
 
 enum class FkStatus {
@@ -15,14 +17,7 @@ enum class FkStatus {
 };
 
 inline const char* to_string(FkStatus s) noexcept {
-  switch (s) {
-    case FkStatus::Converged: return "converged";
-    case FkStatus::NotConverged: return "not_converged";
-    case FkStatus::NearSingular: return "near_singular";
-    case FkStatus::JumpedBranch: return "jumped_branch";
-    case FkStatus::InvalidInput: return "invalid_input";
-  }
-  return "unknown";
+  return detail::enum_name(s, {"converged", "not_converged", "near_singular", "jumped_branch", "invalid_input"});
 }
 
 struct FkResult {

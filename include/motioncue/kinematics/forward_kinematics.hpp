@@ -163,4 +163,21 @@ class ForwardKinematicsTracker {
   bool have_prev_ = false;
 };
 
+/// The platform's motion at `pose` from the legs' rates: the twist J⁻¹L̇ and the
+/// acceleration J⁻¹(L̈ − J̇q̇) (the velocity terms: the legs' acceleration at zero platform
+/// acceleration, from the inverse kinematics). `geo` is scratch. Real-time safe.
+inline PlatformMotion platform_motion_from_legs(const PlatformModel& model, const PlatformPose& pose,
+                                                const LegVector& velocity, const LegVector& acceleration,
+                                                LegGeometry& geo) noexcept {
+  leg_geometry(model, pose, geo);
+  const Eigen::PartialPivLU<Matrix6> lu(jacobian(geo));
+  PlatformMotion m;
+  m.pose = pose;
+  m.twist = lu.solve(velocity);
+  LegState bias;
+  leg_state(model, m, geo, bias);  // L̈ at zero platform acceleration: the velocity terms
+  m.acceleration = lu.solve(acceleration - bias.acceleration);
+  return m;
+}
+
 }  // namespace motioncue

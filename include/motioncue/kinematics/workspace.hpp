@@ -121,7 +121,7 @@ inline double first_exit(const PlatformModel& model, const Vector6& base, const 
 /// 1e-6 m or rad.
 inline std::array<AxisExcursion, 6> axis_excursions(const PlatformModel& model) {
   std::array<AxisExcursion, 6> out{};
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kPoseAxes; ++k) {
     const bool lin = k < 3;
     const double r_max = lin ? 2.0 : M_PI / 2, step = lin ? 0.005 : 0.005;
     Vector6 dir = Vector6::Zero();

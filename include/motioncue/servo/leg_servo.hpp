@@ -60,7 +60,7 @@ class LegServo {
       return current_;
     }
     const double Ps = std::max(supply_pressure, 0.0);
-    for (Eigen::Index k = 0; k < 6; ++k) {
+    for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k) {
       // Feedforward: the flow the reference needs over the coming period, through the valve.
       double Q = 0.0, P_ref = 0.0;
       if (s_.velocity_feedforward) Q += A * (reference.velocity[k] + 0.5 * dt * reference.acceleration[k]);

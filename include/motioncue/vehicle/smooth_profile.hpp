@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/smoothstep.hpp"
+
 namespace motioncue {
 
 class SmoothProfile {
@@ -55,12 +57,8 @@ class SmoothProfile {
     return v;
   }
   double step_fn(double x, int order) const noexcept {
-    const double u = (x + 0.5 * tau_) / tau_;
-    if (u <= 0.0) return 0.0;
-    if (u >= 1.0) return order == 0 ? 1.0 : 0.0;
-    if (order == 0) return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-    if (order == 1) return 30.0 * u * u * (1.0 - u) * (1.0 - u) / tau_;
-    return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (tau_ * tau_);
+    const SmoothstepPoint s = quintic_smoothstep(x + 0.5 * tau_, tau_);
+    return order == 0 ? s.value : order == 1 ? s.rate : s.acceleration;
   }
   double ramp_fn(double x, int order) const noexcept {
     if (order > 0) return step_fn(x, order - 1);

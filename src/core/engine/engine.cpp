@@ -13,6 +13,7 @@
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "motioncue/perception/vestibular_model.hpp"
 #include "motioncue/servo/leg_servo.hpp"
+#include "motioncue/vehicle/angular_acceleration.hpp"
 
 namespace motioncue {
 
@@ -55,9 +56,7 @@ struct Engine::Impl {
   LegGeometry geo_;
   VestibularModel vestibular_vehicle_, vestibular_simulator_;
   double supply_pressure_;
-  VehicleState last_distinct_;      // for the derived angular acceleration
-  bool have_last_ = false;
-  Vector3 derived_dw_ = Vector3::Zero();
+  AngularAccelerationEstimate angular_acceleration_;  // for samples without one
   long guard_ticks_ = 0;
   long command_from_legs_ticks_ = 0;
   EngineOutput out_;
@@ -118,8 +117,7 @@ void Engine::Impl::reset_at(const LegVector& lengths) noexcept {
   const Vector3 f_rest(0.0, 0.0, config_.washout.gravity);
   vestibular_vehicle_.reset(f_rest);
   vestibular_simulator_.reset(f_rest);
-  have_last_ = false;
-  derived_dw_.setZero();
+  angular_acceleration_.reset();
   guard_ticks_ = 0;
   command_from_legs_ticks_ = 0;
   capacity_.reset();
@@ -163,15 +161,7 @@ void Engine::Impl::commanded_motion() noexcept {
     return;  // keep the previous commanded motion
   }
   fk_command_fresh_ = true;
-  leg_geometry(model_, pose, geo_);
-  const Eigen::PartialPivLU<Matrix6> lu(jacobian(geo_));
-  PlatformMotion m;
-  m.pose = pose;
-  m.twist = lu.solve(cmd.velocity);
-  LegState bias;
-  leg_state(model_, m, geo_, bias);  // L̈ at zero platform acceleration: the velocity terms
-  m.acceleration = lu.solve(cmd.acceleration - bias.acceleration);
-  out_.command = m;
+  out_.command = platform_motion_from_legs(model_, pose, cmd.velocity, cmd.acceleration, geo_);
 }
 
 void Engine::Impl::actual_motion(const LegVector& velocity_before) noexcept {
@@ -187,15 +177,7 @@ void Engine::Impl::actual_motion(const LegVector& velocity_before) noexcept {
     raise(out_.status, EngineCode::FkFailed, kEngineFkFailed);
     return;  // keep the previous actual motion
   }
-  leg_geometry(model_, pose, geo_);
-  const Eigen::PartialPivLU<Matrix6> lu(jacobian(geo_));
-  PlatformMotion m;
-  m.pose = pose;
-  m.twist = lu.solve(s.velocity);
-  LegState bias;
-  leg_state(model_, m, geo_, bias);
-  m.acceleration = lu.solve(out_.leg_acceleration - bias.acceleration);
-  out_.actual = m;
+  out_.actual = platform_motion_from_legs(model_, pose, s.velocity, out_.leg_acceleration, geo_);
 }
 
 void Engine::Impl::begin_tick(EngineStatus& status) noexcept {
@@ -210,16 +192,7 @@ EngineStatus Engine::Impl::step(const VehicleState& input) noexcept {
   // Angular acceleration: given, or the slope between the last two distinct samples (the
   // derivative of the linearly interpolated rate; held while the sample is repeated).
   VehicleState v = input;
-  if (!v.has_angular_acceleration) {
-    if (v.finite() && have_last_ && v.time > last_distinct_.time) {
-      derived_dw_ = (v.w_IV_V - last_distinct_.w_IV_V) / (v.time - last_distinct_.time);
-    }
-    if (v.finite() && (!have_last_ || v.time > last_distinct_.time)) {
-      last_distinct_ = v;
-      have_last_ = true;
-    }
-    v.dw_IV_V = derived_dw_;
-  }
+  if (!v.has_angular_acceleration) v.dw_IV_V = angular_acceleration_.update(v);
   out_.vehicle = v;
   out_.vehicle_head = head_motion(v, config_.vehicle.p_VoH_V, config_.washout.gravity);
 

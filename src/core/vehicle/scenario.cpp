@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "motioncue/smoothstep.hpp"
+
 namespace motioncue {
 
 Scenario profile_scenario(std::string name, double duration, double initial_speed,
@@ -27,14 +29,14 @@ Scenario double_lane_change_scenario(std::string name, double duration, double s
   s.initial_speed = speed;
   s.accel = [](double) { return 0.0; };
   const double V = speed, h = lane_offset, l = change_length, H = hold_length;
-  // y''(s) of the quintic smoothstep h·S(u), u = s/ℓ: h/ℓ²·(60u − 180u² + 120u³).
-  const auto curvature = [h, l](double u) { return h / (l * l) * (60 * u - 180 * u * u + 120 * u * u * u); };
+  // The path's curvature y''(x) of the quintic smoothstep y = h·S(x/ℓ) over ℓ.
+  const auto curvature = [h, l](double x) { return h * quintic_smoothstep(x, l).acceleration; };
   s.yaw_rate = [=](double t) {
     const double x = V * (t - start);
     if (x <= 0.0) return 0.0;
-    if (x < l) return V * curvature(x / l);
+    if (x < l) return V * curvature(x);
     if (x < l + H) return 0.0;
-    if (x < 2 * l + H) return -V * curvature((x - l - H) / l);
+    if (x < 2 * l + H) return -V * curvature(x - l - H);
     return 0.0;
   };
   return s;

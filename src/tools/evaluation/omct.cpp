@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "motioncue/cueing/simulator_cue.hpp"
+#include "motioncue/smoothstep.hpp"
 #include "motioncue/param_error.hpp"
 
 namespace motioncue {
@@ -48,13 +49,9 @@ int axis_index(OmctAxis a) noexcept {
 // zero (a bare sine's rate would jump at t = 0 and its impulse send the guard into action):
 //   x = A h sin ωt,  ẋ = A (ḣ sin ωt + h ω cos ωt),  ẍ = A (ḧ sin ωt + 2 ḣ ω cos ωt − h ω² sin ωt).
 VehicleState excite(OmctAxis a, double A, double w, double t, double ramp, bool tilt_gravity, double& u) noexcept {
-  double h = 1.0, hd = 0.0, hdd = 0.0;
-  if (t < ramp) {
-    const double s = t / ramp;
-    h = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-    hd = 30.0 * s * s * (1.0 - s) * (1.0 - s) / ramp;
-    hdd = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (ramp * ramp);
-  }
+  SmoothstepPoint fade{1.0, 0.0, 0.0};
+  if (t < ramp) fade = quintic_smoothstep(t, ramp);
+  const double h = fade.value, hd = fade.rate, hdd = fade.acceleration;
   const double sn = std::sin(w * t), cs = std::cos(w * t);
   const double x = A * h * sn, xd = A * (hd * sn + h * w * cs), xdd = A * (hdd * sn + 2.0 * hd * w * cs - h * w * w * sn);
   VehicleState v;

@@ -122,7 +122,7 @@ std::string draw_replay_figures(const std::filesystem::path& dir, const ReplaySu
   const char* pc[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
   const char* pa[6] = {"x_act_m", "y_act_m", "z_act_m", "roll_act_rad", "pitch_act_rad", "yaw_act_rad"};
   const char* pt[6] = {"x (forward)", "y (left)", "z (up)", "roll", "pitch (− = nose up)", "yaw"};
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kPoseAxes; ++k) {
     const std::string scale = k < 3 ? "" : "*180/pi";
     std::vector<Curve> c{{col(pc[k]) + scale, "commanded", "lw 1.5 dt 2 lc 1"}};
     if (plant) c.push_back({col(pa[k]) + scale, "actual", "lw 1.5 lc 2"});
@@ -136,14 +136,14 @@ std::string draw_replay_figures(const std::filesystem::path& dir, const ReplaySu
     fig("fig4_17_18_pose_errors.png", 2, "Pose error, actual − commanded (thesis Fig. 4-17, 4-18)");
     std::vector<Curve> pe, ae;
     for (int k = 0; k < 3; ++k) pe.push_back({"(" + col(pa[k]) + "-" + col(pc[k]) + ")*1000", pt[k]});
-    for (int k = 3; k < 6; ++k) ae.push_back({"(" + col(pa[k]) + "-" + col(pc[k]) + ")*180/pi", pt[k]});
+    for (int k = 3; k < kPoseAxes; ++k) ae.push_back({"(" + col(pa[k]) + "-" + col(pc[k]) + ")*180/pi", pt[k]});
     g += panel("Position error", "error [mm]", pe, 0.01);
     g += panel("Rotation angle error", "error [deg]", ae, 0.001);
     g += endfig;
 
     fig("hydraulics.png", 2, "Hydraulics: load pressure and valve current per actuator");
     std::vector<Curve> p, i;
-    for (int l = 1; l <= 6; ++l) {
+    for (int l = 1; l <= int(kLegs); ++l) {
       p.push_back({col("leg" + std::to_string(l) + "_pressure_bar"), "leg " + std::to_string(l)});
       i.push_back({col("leg" + std::to_string(l) + "_current_mA"), "leg " + std::to_string(l)});
     }
@@ -160,7 +160,7 @@ std::string draw_replay_figures(const std::filesystem::path& dir, const ReplaySu
       "(grey); error index " + fmt_number(s.perception.error_index));
   const char* ax[3] = {"x", "y", "z"};
   const double rest_z = OtolithParams{}.gain(2) * config.washout.gravity;  // perceived f_z at rest
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kPerceptionAxes; ++k) {
     const bool f = k < 3;
     const PerceptionAxisScore& a = s.perception.axes[std::size_t(k)];
     const std::string scale = f ? "" : "*180/pi";

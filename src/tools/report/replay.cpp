@@ -28,7 +28,7 @@ const std::vector<std::string>& timeseries_columns() {
     for (const char* c : {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"}) h.push_back(c);
     for (const char* c : {"x_act_m", "y_act_m", "z_act_m", "roll_act_rad", "pitch_act_rad", "yaw_act_rad"}) h.push_back(c);
     for (const char* c : {"head_x_m", "head_y_m", "head_z_m"}) h.push_back(c);
-    for (int i = 1; i <= 6; ++i) {
+    for (int i = 1; i <= int(kLegs); ++i) {
       const std::string l = "leg" + std::to_string(i);
       for (const char* c : {"_length_cmd_m", "_length_m", "_velocity_cmd_mps", "_force_N", "_current_mA", "_pressure_bar"})
         h.push_back(l + c);
@@ -74,10 +74,10 @@ void write_row(std::FILE* f, const EngineOutput& o, std::string& line) {
   for (int k = 0; k < 3; ++k) put(line, o.vehicle.w_IV_V[k]);
   put(line, o.vehicle.speed);
   const Vector6 qc = o.command.pose.xyzrpy(), qa = o.actual.pose.xyzrpy();
-  for (int k = 0; k < 6; ++k) put(line, qc[k]);
-  for (int k = 0; k < 6; ++k) put(line, qa[k]);
+  for (int k = 0; k < kPoseAxes; ++k) put(line, qc[k]);
+  for (int k = 0; k < kPoseAxes; ++k) put(line, qa[k]);
   for (int k = 0; k < 3; ++k) put(line, o.washout.p_head[k]);
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < int(kLegs); ++i) {
     put(line, o.legs_command.length[i]);
     put(line, o.plant.length[i]);
     put(line, o.legs_command.velocity[i]);
@@ -236,7 +236,7 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   s.peak_hydraulic_power_W = d.config.plant_enabled ? engine.capacity().peak_supply_power : 0.0;
   s.stroke_use = (d.lmax - d.lmin) / (lim.leg_length_max - lim.leg_length_min);
   const LegVector& L0 = engine.platform().neutral_lengths();
-  for (Eigen::Index k = 0; k < 6; ++k)
+  for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k)
     s.peak_stroke_use[k] = std::max((d.lmax[k] - L0[k]) / (lim.leg_length_max - L0[k]),
                                     (L0[k] - d.lmin[k]) / (L0[k] - lim.leg_length_min));
   s.perception = d.perception.scores();

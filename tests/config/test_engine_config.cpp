@@ -1,0 +1,61 @@
+// Loading the engine configuration: every file it names is parsed once per load, and the
+// values reach their stage through the parameter structs alone.
+#include <catch2/catch.hpp>
+
+#include "motioncue/config/engine_config.hpp"
+#include "motioncue/config/parse_count.hpp"
+#include "motioncue/engine/engine.hpp"
+#include "support/test_support.hpp"
+
+using namespace motioncue;
+
+namespace {
+struct Files {
+  std::vector<std::filesystem::path> all;
+  std::vector<long> counts() const {
+    std::vector<long> n;
+    for (const auto& f : all) n.push_back(toml_parse_count(f));
+    return n;
+  }
+};
+Files files_of(const EngineConfig& c) { return {{c.file, c.platform_file, c.cueing_file, c.vehicle_file, c.servo_file}}; }
+}  // namespace
+
+TEST_CASE("engine config: a load parses each of its five files exactly once", "[config]") {
+  const EngineConfig first = load_engine_config(test::config_dir() / "motioncue.toml");
+  const Files f = files_of(first);
+  const std::vector<long> before = f.counts();
+  (void)load_engine_config(test::config_dir() / "motioncue.toml");
+  const std::vector<long> after = f.counts();
+  for (std::size_t i = 0; i < f.all.size(); ++i) {
+    INFO(f.all[i]);
+    CHECK(after[i] - before[i] == 1);
+  }
+}
+
+TEST_CASE("engine config: the leg length limit reaches the guard from the platform's parameters alone", "[config][guard]") {
+  // platform file → EngineParams::platform.limits → the Engine's PlatformModel → the guard:
+  // no copy on the way that a change of the one value could miss.
+  EngineParams p = load_engine_config(test::config_dir() / "motioncue.toml");
+  p.plant_enabled = false;
+  const Engine a(p);
+  p.platform.limits.leg_length_max -= 0.05;
+  const Engine b(p);
+  CHECK(a.usable_stroke_max() == Approx(p.platform.limits.leg_length_max + 0.05 - p.guard.stroke_margin));
+  CHECK(b.usable_stroke_max() == Approx(p.platform.limits.leg_length_max - p.guard.stroke_margin));
+  CHECK(b.usable_stroke_min() == a.usable_stroke_min());
+}
+
+TEST_CASE("engine params built in code: a stage's bad field is a ConfigError naming the field", "[config]") {
+  EngineParams p = load_engine_config(test::config_dir() / "motioncue.toml");
+  p.guard.stroke_margin = 0.3;
+  try {
+    const Engine e(p);
+    FAIL("no ConfigError");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "stroke_margin");
+    CHECK(e.file().empty());
+    CHECK_THAT(e.what(), Catch::Contains("stroke_margin: is 0.3"));
+  }
+  CHECK_THROWS_AS(Engine(p), std::invalid_argument);  // ConfigError is an invalid argument
+}
