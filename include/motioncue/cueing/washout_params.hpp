@@ -2,7 +2,7 @@
 /// \file
 /// Parameters of the classical washout (thesis 3.4, after Reid & Nahon), per axis.
 /// Units: rad/s for break frequencies, m/s² for specific force, rad/s for angular rates,
-/// rad for angles. Loaded from config/cueing/*.toml (io/cueing_config.hpp; keys in
+/// rad for angles. Loaded from config/cueing/*.toml (config/cueing_config.hpp; keys in
 /// docs/config.md). validate() names the offending key.
 
 #include <array>
