@@ -27,6 +27,15 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixd
              sunmatrixband sunlinsolband)
 find_package(tomlplusplus 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
+# private static library) and proxsuite's headers (measured against DAQP: docs/cueing.md).
+set(MOTIONCUE_DAQP_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.deps/daqp-0.11.0/csrc" CACHE PATH
+    "DAQP's C sources (csrc of the daqp PyPI sdist; scripts/setup.sh fetches them)")
+if(NOT EXISTS "${MOTIONCUE_DAQP_SOURCE_DIR}/src/daqp.c")
+  message(FATAL_ERROR "DAQP's sources are not in ${MOTIONCUE_DAQP_SOURCE_DIR}: run scripts/setup.sh "
+                      "(it fetches them from PyPI), or set MOTIONCUE_DAQP_SOURCE_DIR")
+endif()
+find_package(proxsuite CONFIG COMPONENTS proxsuite)
 if(MOTIONCUE_BUILD_DAEMON)
   # Debian 12's LCM 1.3.1 ships pkg-config only (no CMake package). lcm-gen comes from the
   # same release (liblcm-bin): bindings must match the library (docs/lcm.md).

@@ -21,6 +21,7 @@ packages=(
   libcli11-dev                              # CLI11 2.1: command lines
   catch2                                    # Catch2 2.13: tests and benchmarks
   liblcm-dev liblcm-bin                     # LCM 1.3.1: library, lcm-gen, lcm-logger
+  libcereal-dev                             # cereal 1.3: proxsuite's CMake config requires it (the MPC QP benchmark)
   libglib2.0-dev                            # lcm.pc requires glib-2.0 (not a dependency of liblcm-dev)
   iproute2                                  # ip: the multicast route on lo for the UDP tests
   gnuplot-nox                               # figures (PNG via pngcairo)
@@ -64,13 +65,48 @@ else
   say "python client venv: lcm present"
 fi
 
+# ---- PyPI-only C++ packages, into the project's prefix -------------------------------
+# proxsuite (the MPC's QP solver, header-only, BSD-2; docs/cueing.md says why): Debian 12 has
+# no package. Its wheel ships the headers and a CMake config under a cmeel prefix; the build
+# finds it there (-Dproxsuite_DIR) and uses it privately (nothing of it is installed).
+proxsuite_version=0.8.0
+if ! "$venv/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('proxsuite') != '$proxsuite_version')" 2>/dev/null; then
+  say "installing proxsuite==$proxsuite_version (headers and CMake config) into $venv"
+  "$venv/bin/pip" install -q "proxsuite==$proxsuite_version"
+else
+  say "proxsuite $proxsuite_version present"
+fi
+proxsuite_dir=$("$venv/bin/python" - <<'PY'
+import pathlib, site
+for d in site.getsitepackages():
+    c = pathlib.Path(d) / "cmeel.prefix" / "lib" / "cmake" / "proxsuite"
+    if (c / "proxsuiteConfig.cmake").exists():
+        print(c)
+        break
+PY
+)
+[[ -n "$proxsuite_dir" ]] || { say "proxsuite's CMake config not found in $venv"; exit 1; }
+# DAQP (the MPC's QP solver: a dual active-set method, C, MIT; docs/cueing.md measures it
+# against proxsuite): its PyPI source distribution carries the C library, which the build
+# compiles from .deps/ into a private static library.
+daqp_version=0.11.0
+daqp_src="$here/.deps/daqp-$daqp_version/csrc"
+if [[ ! -f "$daqp_src/src/daqp.c" ]]; then
+  say "fetching the DAQP $daqp_version sources (PyPI sdist) into $here/.deps"
+  mkdir -p "$here/.deps"
+  "$venv/bin/pip" download -q --no-binary :all: --no-deps -d "$here/.deps" "daqp==$daqp_version"
+  tar -xzf "$here/.deps/daqp-$daqp_version.tar.gz" -C "$here/.deps"
+else
+  say "DAQP $daqp_version sources present"
+fi
+
 # ---- configure and build -------------------------------------------------------
 generator=()
 if [[ ! -f "$build_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
   generator=(-G Ninja)
 fi
 say "configuring $build_dir"
-cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
 say "building with $jobs jobs"
 cmake --build "$build_dir" --parallel "$jobs"

@@ -1,3 +1,10 @@
+# ---- DAQP, the MPC's QP solver (C, MIT), private to core ----------------------------------
+add_subdirectory(${MOTIONCUE_DAQP_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/daqp_src EXCLUDE_FROM_ALL)
+add_library(motioncue_daqp STATIC ${daqp_src})
+target_include_directories(motioncue_daqp PUBLIC $<BUILD_INTERFACE:${MOTIONCUE_DAQP_SOURCE_DIR}/include>)
+target_link_libraries(motioncue_daqp PRIVATE m)
+set_target_properties(motioncue_daqp PROPERTIES C_VISIBILITY_PRESET hidden)
+
 # ---- core: the stages and the Engine -------------------------------------------------
 add_library(motioncue_core STATIC
   core/cueing/classical_washout.cpp

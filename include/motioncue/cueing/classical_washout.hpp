@@ -19,6 +19,7 @@
 #include <cstdint>
 
 #include "motioncue/cueing/washout_output.hpp"
+#include "motioncue/cueing/head_input_gate.hpp"
 #include "motioncue/cueing/lti_filter.hpp"
 #include "motioncue/cueing/washout_params.hpp"
 #include "motioncue/kinematics/pose.hpp"
@@ -56,7 +57,7 @@ class ClassicalWashout {
   std::array<DiscreteLti<2, 3>, 2> lp_tilt_;    // low-passed scaled specific force (value used)
   std::array<DiscreteLti<2, 3>, 2> smooth_tilt_;  // tilt angle, rate, acceleration
   std::array<double, 2> tilt_limited_{};        // rate-limited tilt target (rad): [pitch, roll]
-  HeadMotion last_good_;
+  HeadInputGate gate_;
   WashoutOutput out_;
 };
 

@@ -7,6 +7,7 @@
 ///   a_H = a_Po + α × (R h) + ω × (ω × (R h)),  f = Rᵀ (a_H − g_B),  ω_P = Rᵀ ω,  ω̇_P = Rᵀ α.
 /// Real-time safe.
 
+#include "motioncue/cueing/euler_rates.hpp"
 #include "motioncue/kinematics/pose.hpp"
 #include "motioncue/vehicle/head_motion.hpp"
 
@@ -22,6 +23,23 @@ inline HeadMotion simulator_head_motion(const PlatformMotion& m, const Vector3& 
   h.w_H = R.transpose() * w;
   h.dw_H = R.transpose() * al;
   return h;
+}
+
+/// The platform motion (the {P} origin in {B}) that moves the head point h (in {P}) by
+/// p_head, v_head, a_head from its neutral position (m, m/s, m/s², in {B}) with the attitude
+/// R (= rotation_from_rpy(rpy)) and z-y-x Euler angles rpy and their rates:
+///   p_Po = p_H + h − R h,  v_Po = v_H − ω × (R h),  a_Po = a_H − α × (R h) − ω × (ω × (R h)).
+/// The inverse of simulator_head_motion()'s kinematics. Real-time safe.
+inline void platform_motion_from_head(const Vector3& p_head, const Vector3& v_head, const Vector3& a_head,
+                                      const Matrix3& R, const Vector3& rpy, const Vector3& rpy_dot,
+                                      const Vector3& rpy_ddot, const Vector3& p_PoH_P, PlatformMotion& pm) noexcept {
+  pm.pose.R_BP = R;
+  const Vector3 w = angular_velocity_from_euler(rpy, rpy_dot);
+  const Vector3 al = angular_acceleration_from_euler(rpy, rpy_dot, rpy_ddot);
+  const Vector3 Rh = R * p_PoH_P;
+  pm.pose.p_NoPo_B = p_head + p_PoH_P - Rh;
+  pm.twist << v_head - w.cross(Rh), w;
+  pm.acceleration << a_head - al.cross(Rh) - w.cross(w.cross(Rh)), al;
 }
 
 }  // namespace motioncue

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motioncue/cueing/euler_rates.hpp"
+#include "motioncue/cueing/simulator_cue.hpp"
 
 namespace motioncue {
 namespace {
@@ -135,7 +136,7 @@ std::optional<ParamError> WashoutParams::validate(const WashoutParams& p) {
   return std::nullopt;
 }
 
-ClassicalWashout::ClassicalWashout(const WashoutParams& p, double dt) : p_(p), dt_(dt) {
+ClassicalWashout::ClassicalWashout(const WashoutParams& p, double dt) : p_(p), dt_(dt), gate_(p.input_limits, p.gravity) {
   if (auto e = WashoutParams::validate(p)) throw ConfigError(*e);
   if (!(dt > 0.0 && dt <= 0.1))
     throw ConfigError(ParamError{"dt", "is " + detail::fmt(dt) + " s; must be in (0, 0.1]"});
@@ -157,35 +158,15 @@ void ClassicalWashout::reset() noexcept {
   for (auto& f : lp_tilt_) f.reset(0.0);
   for (auto& f : smooth_tilt_) f.reset(0.0);
   tilt_limited_ = {0.0, 0.0};
-  last_good_ = HeadMotion{};
-  last_good_.f_H = Vector3(0.0, 0.0, p_.gravity);
+  gate_.reset();
   out_ = WashoutOutput{};
 }
 
 WashoutStatus ClassicalWashout::step(const HeadMotion& raw, WashoutOutput& out) noexcept {
-  WashoutStatus status = WashoutStatus::Ok;
-  HeadMotion in = raw;
-  if (!(in.f_H.allFinite() && in.w_H.allFinite() && in.dw_H.allFinite())) {
-    in = last_good_;
-    status = WashoutStatus::InputRejected;
-  }
+  HeadMotion in;
+  Vector3 f_dev;
+  const WashoutStatus status = gate_.check(raw, in, f_dev);
   const Vector3 f_rest(0.0, 0.0, p_.gravity);
-  // Clamp absurd magnitudes (per axis), on the deviation from rest.
-  Vector3 f_dev = in.f_H - f_rest;
-  const auto& lim = p_.input_limits;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(f_dev(k)) > lim.specific_force || std::abs(in.w_H(k)) > lim.angular_rate ||
-        std::abs(in.dw_H(k)) > lim.angular_acceleration) {
-      if (status == WashoutStatus::Ok) status = WashoutStatus::InputLimited;
-      f_dev(k) = clampd(f_dev(k), lim.specific_force);
-      in.w_H(k) = clampd(in.w_H(k), lim.angular_rate);
-      in.dw_H(k) = clampd(in.dw_H(k), lim.angular_acceleration);
-    }
-  }
-  if (status != WashoutStatus::InputRejected) {
-    last_good_ = in;
-    last_good_.f_H = f_dev + f_rest;
-  }
 
   // Scaling and limiting (eq. 3.4, made C¹) of the specific-force deviation and the rates.
   Vector3 f1, w1;
@@ -239,8 +220,7 @@ WashoutStatus ClassicalWashout::step(const HeadMotion& raw, WashoutOutput& out) 
   // High-pass specific-force channel (eq. 3.5): into the inertial frame with this step's
   // simulator attitude, HP, ∫∫.
   PlatformMotion& pm = out.platform;
-  pm.pose.R_BP = rotation_from_rpy(out.rpy);
-  const Matrix3& R_IS = pm.pose.R_BP;
+  const Matrix3 R_IS = rotation_from_rpy(out.rpy);
   Vector3 a_in = R_IS * f1;
   if (p_.translational_frame == TranslationalFrame::ReidNahon) a_in += R_IS * f_rest - f_rest;
   for (int k = 0; k < 3; ++k) {
@@ -250,13 +230,8 @@ WashoutStatus ClassicalWashout::step(const HeadMotion& raw, WashoutOutput& out) 
     out.a_head(k) = y(2);
   }
 
-  // From the head point to the {P} origin: p_Po = p_H − R·h, with h the head in {P}.
-  const Vector3 w = angular_velocity_from_euler(out.rpy, out.rpy_dot);
-  const Vector3 al = angular_acceleration_from_euler(out.rpy, out.rpy_dot, out.rpy_ddot);
-  const Vector3 Rh = pm.pose.R_BP * p_.p_PoH_P;
-  pm.pose.p_NoPo_B = out.p_head + p_.p_PoH_P - Rh;
-  pm.twist << out.v_head - w.cross(Rh), w;
-  pm.acceleration << out.a_head - al.cross(Rh) - w.cross(w.cross(Rh)), al;
+  // From the head point to the {P} origin.
+  platform_motion_from_head(out.p_head, out.v_head, out.a_head, R_IS, out.rpy, out.rpy_dot, out.rpy_ddot, p_.p_PoH_P, pm);
   out_ = out;
   return status;
 }

@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// Parameters of the model-predictive cueing (mpc_cueing.hpp; docs/cueing.md, "MPC"). Units:
+/// s, m, rad; weights are dimensionless multipliers of normalised terms (a perception error
+/// is measured in multiples of its threshold, a leg excursion in multiples of a quarter
+/// metre). Loaded from a cueing file with an [mpc] table (config/cueing/mpc.toml,
+/// config/cueing_config.hpp). validate() names the offending field.
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motioncue/param_error.hpp"
+#include "motioncue/types.hpp"
+
+namespace motioncue {
+
+/// How the MPC predicts the vehicle over its horizon.
+enum class MpcPrediction {
+  Hold,     ///< the current sample, constant
+  Decay,    ///< the current sample fading as e^(−t/τ)
+  Preview,  ///< the recorded future (offline only: the caller provides it)
+};
+
+struct MpcParams {
+  double step = 0.01;  ///< s, the MPC's step Ts (a whole number of engine ticks)
+  /// Move blocking: the jerk is held over each block, whose lengths (steps) add up to the
+  /// horizon. The default: 16 blocks, 200 steps = 2 s.
+  std::vector<int> blocks{1, 1, 1, 1, 1, 2, 2, 3, 4, 6, 8, 12, 16, 32, 50, 60};
+  MpcPrediction prediction = MpcPrediction::Decay;
+  double decay_time = 1.0;  ///< s, τ of MpcPrediction::Decay
+
+  // ---- cost -----------------------------------------------------------------------------
+  /// Weights of the perceived error per axis: f_x, f_y, f_z, ω_x, ω_y, ω_z (each divided by
+  /// its perception threshold, as the error index does).
+  std::array<double, 6> perception_weight{1, 1, 1, 1, 1, 1};
+  double neutral_position_weight = 0.05;  ///< on the legs' excursion from neutral, per 0.25 m
+  double neutral_velocity_weight = 0.05;  ///< on the legs' rates, per 0.5 m/s
+  double acceleration_weight = 0.0;       ///< on the head's acceleration and angular acceleration
+  /// On the jerk (m/s³ for x, y, z; rad/s³ for roll, pitch, yaw).
+  std::array<double, 6> jerk_weight{1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3};
+  double terminal_position_weight = 1.0;  ///< the legs' excursion at the horizon's end
+  double terminal_velocity_weight = 10.0; ///< the legs' rates at the horizon's end
+
+  // ---- constraints ------------------------------------------------------------------------
+  /// The plan keeps every leg this far inside the guard's usable stroke (m), its speed and
+  /// acceleration below these (m/s, m/s²: a little under the platform's, so that the guard
+  /// behind it never acts), and below the approach line L̇ ≤ κ·d towards a stroke end.
+  double stroke_margin = 0.004;
+  double leg_velocity_max = 0.47;
+  double leg_acceleration_max = 9.0;
+  double approach_rate = 7.0;             ///< κ, 1/s (below the guard's approach curve)
+  /// Fraction of each leg's stroke on either side of neutral the plan may use (≤ 1).
+  double stroke_use_max = 0.72;
+  /// Roll and pitch rate limits of the plan (rad/s): perception thresholds for tilt.
+  double roll_rate_max = 3.5 * M_PI / 180.0;
+  double pitch_rate_max = 7.0 * M_PI / 180.0;
+
+  // ---- execution --------------------------------------------------------------------------
+  /// Iteration cap of one QP solve; a solve that reaches it has failed.
+  int max_iterations = 1000;
+
+  int horizon_steps() const noexcept {
+    int n = 0;
+    for (int b : blocks) n += b;
+    return n;
+  }
+
+  static std::optional<ParamError> validate(const MpcParams& p, double dt) {
+    using detail::fmt;
+    const double ticks = p.step / dt;
+    if (!(p.step > 0.0 && p.step <= 0.1 && std::abs(ticks - std::round(ticks)) < 1e-9 && ticks >= 1.0))
+      return ParamError{"step", "is " + fmt(p.step) + " s; must be a whole number of engine ticks (" + fmt(dt) +
+                                    " s), at most 0.1 s"};
+    if (p.blocks.empty() || p.blocks.size() > 64)
+      return ParamError{"blocks", "has " + std::to_string(p.blocks.size()) + " blocks; must have 1 to 64"};
+    for (int b : p.blocks)
+      if (b < 1 || b > 1000) return ParamError{"blocks", "has a block of " + std::to_string(b) + " steps; each must be 1 to 1000"};
+    const double horizon = p.horizon_steps() * p.step;
+    if (!(horizon >= 0.2 && horizon <= 10.0))
+      return ParamError{"blocks", "span " + fmt(horizon) + " s; the horizon must be 0.2 to 10 s"};
+    if (!(p.decay_time > 0.0 && p.decay_time <= 100.0))
+      return ParamError{"decay_time", "is " + fmt(p.decay_time) + " s; must be in (0, 100]"};
+    for (int k = 0; k < 6; ++k) {
+      if (!(p.perception_weight[std::size_t(k)] >= 0.0 && p.perception_weight[std::size_t(k)] <= 1e3))
+        return ParamError{"perception_weight", "has " + fmt(p.perception_weight[std::size_t(k)]) + "; each must be in [0, 1000]"};
+      if (!(p.jerk_weight[std::size_t(k)] > 0.0 && p.jerk_weight[std::size_t(k)] <= 1e3))
+        return ParamError{"jerk_weight", "has " + fmt(p.jerk_weight[std::size_t(k)]) +
+                                             "; each must be in (0, 1000] (a zero jerk weight leaves the QP without a unique solution)"};
+    }
+    double perception = 0.0;
+    for (double w : p.perception_weight) perception += w;
+    if (!(perception > 0.0)) return ParamError{"perception_weight", "are all 0: the MPC would have nothing to cue"};
+    for (const auto& [name, v] : {std::pair<const char*, double>{"neutral_position_weight", p.neutral_position_weight},
+                                  {"neutral_velocity_weight", p.neutral_velocity_weight},
+                                  {"acceleration_weight", p.acceleration_weight},
+                                  {"terminal_position_weight", p.terminal_position_weight},
+                                  {"terminal_velocity_weight", p.terminal_velocity_weight}})
+      if (!(v >= 0.0 && v <= 1e4)) return ParamError{name, "is " + fmt(v) + "; must be in [0, 10000]"};
+    if (!(p.neutral_position_weight + p.terminal_position_weight > 0.0))
+      return ParamError{"neutral_position_weight", "and terminal_position_weight are both 0: nothing returns the platform to neutral"};
+    if (!(p.stroke_margin >= 0.0 && p.stroke_margin <= 0.05))
+      return ParamError{"stroke_margin", "is " + fmt(p.stroke_margin) + " m; must be in [0, 0.05]"};
+    if (!(p.leg_velocity_max > 0.0 && std::isfinite(p.leg_velocity_max)))
+      return ParamError{"leg_velocity_max", "is " + fmt(p.leg_velocity_max) + " m/s; must be > 0"};
+    if (!(p.leg_acceleration_max > 0.0 && std::isfinite(p.leg_acceleration_max)))
+      return ParamError{"leg_acceleration_max", "is " + fmt(p.leg_acceleration_max) + " m/s²; must be > 0"};
+    if (!(p.approach_rate > 0.0 && p.approach_rate <= 100.0))
+      return ParamError{"approach_rate", "is " + fmt(p.approach_rate) + " 1/s; must be in (0, 100]"};
+    if (!(p.stroke_use_max > 0.05 && p.stroke_use_max <= 1.0))
+      return ParamError{"stroke_use_max", "is " + fmt(p.stroke_use_max) + "; must be in (0.05, 1]"};
+    if (!(p.roll_rate_max > 0.0 && p.roll_rate_max <= 1.0))
+      return ParamError{"roll_rate_max", "is " + fmt(p.roll_rate_max * 180 / M_PI) + " deg/s; must be in (0, 57.3]"};
+    if (!(p.pitch_rate_max > 0.0 && p.pitch_rate_max <= 1.0))
+      return ParamError{"pitch_rate_max", "is " + fmt(p.pitch_rate_max * 180 / M_PI) + " deg/s; must be in (0, 57.3]"};
+    if (!(p.max_iterations >= 10 && p.max_iterations <= 100000))
+      return ParamError{"max_iterations", "is " + std::to_string(p.max_iterations) + "; must be in [10, 100000]"};
+    return std::nullopt;
+  }
+};
+
+}  // namespace motioncue
