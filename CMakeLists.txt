@@ -72,7 +72,7 @@ endif()
 # ---- install and export (find_package(motioncue CONFIG)) -------------------------
 install(DIRECTORY include/motioncue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/config)
-install(TARGETS motioncue_core motioncue_config motioncue_tools motioncue EXPORT motioncueTargets
+install(TARGETS motioncue_core motioncue_daqp motioncue_config motioncue_tools motioncue EXPORT motioncueTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

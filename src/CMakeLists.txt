@@ -8,6 +8,8 @@ set_target_properties(motioncue_daqp PROPERTIES C_VISIBILITY_PRESET hidden)
 # ---- core: the stages and the Engine -------------------------------------------------
 add_library(motioncue_core STATIC
   core/cueing/classical_washout.cpp
+  core/cueing/mpc_cueing.cpp
+  core/cueing/mpc_qp.cpp
   core/vehicle/half_car.cpp
   core/vehicle/scenario.cpp
   core/hydraulics/hydraulic_plant.cpp
@@ -24,7 +26,7 @@ target_include_directories(motioncue_core PUBLIC
 target_compile_features(motioncue_core PUBLIC cxx_std_17)
 target_link_libraries(motioncue_core
   PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PRIVATE motioncue_daqp SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband $<BUILD_INTERFACE:motioncue_warnings>)
 
 # ---- config: the TOML files ---------------------------------------------------------------

@@ -31,6 +31,11 @@ class TripleBuffer {
   /// The reader's current value (the one the last take() returned).
   const T& read_slot() const noexcept { return slots_[read_]; }
   T& read_slot() noexcept { return slots_[read_]; }
+  /// Calls f on each of the three slots (configuration time: to size them).
+  template <class F>
+  void for_each_slot(F f) {
+    for (T& s : slots_) f(s);
+  }
   /// Forgets any published value (both sides must be idle).
   void clear() noexcept { middle_.store(middle_.load() & kIndex); }
 
