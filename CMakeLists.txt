@@ -34,6 +34,8 @@ if(MOTIONCUE_BUILD_DAEMON)
   pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm>=1.3)
   find_program(LCM_GEN lcm-gen REQUIRED)
   find_program(LCM_LOGGER lcm-logger)
+  # HMAC-SHA256 of commands and vehicle states (docs/daemon.md, Security): OpenSSL's libcrypto.
+  find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)
 endif()
 
 add_library(motioncue_warnings INTERFACE)

@@ -17,3 +17,8 @@ target_link_libraries(motioncue_example_vendor_loop PRIVATE motioncue::motioncue
 add_executable(motioncued motioncued/main.cpp motioncued/latency_test.cpp)
 target_link_libraries(motioncued PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
 install(TARGETS motioncued RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# motioncuectl: the operator's engage | park | reset | status, acknowledged.
+add_executable(motioncuectl motioncuectl/main.cpp)
+target_link_libraries(motioncuectl PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
+install(TARGETS motioncuectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -22,6 +22,7 @@ packages=(
   catch2                                    # Catch2 2.13: tests and benchmarks
   liblcm-dev liblcm-bin                     # LCM 1.3.1: library, lcm-gen, lcm-logger
   libglib2.0-dev                            # lcm.pc requires glib-2.0 (not a dependency of liblcm-dev)
+  libssl-dev                                # OpenSSL 3 libcrypto: HMAC-SHA256 of commands and vehicle states (motioncued)
   iproute2                                  # ip: the multicast route on lo for the UDP tests
   gnuplot-nox                               # figures (PNG via pngcairo)
   python3 python3-venv                      # LCM test client (venv with lcm==1.5.3)

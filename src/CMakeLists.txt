@@ -63,23 +63,33 @@ target_link_libraries(motioncue INTERFACE motioncue_core motioncue_config motion
 
 # ---- the daemon: LCM types (lcm-gen at build time) and the runtime ----------------------
 if(MOTIONCUE_BUILD_DAEMON)
-  set(_lcm_types vehicle_state_t actuator_command_t platform_status_t engine_command_t)
+  # Today's types (package motioncue) and, for reading logs of the round-1 fingerprints,
+  # the round-1 definitions as package motioncue_v1 (same fields, so the same fingerprints:
+  # LCM's fingerprint does not depend on the package; tests/daemon/test_lcm_types.cpp).
+  set(_lcm_types vehicle_state_t actuator_command_t platform_status_t engine_command_t actuator_feedback_t)
+  set(_lcm_types_v1 vehicle_state_t platform_status_t engine_command_t)
   set(_gen ${PROJECT_BINARY_DIR}/generated)
   set(_hpp "")
   set(_py "")
+  set(_lcm_files "")
+  set(_lcm_files_v1 "")
   foreach(t ${_lcm_types})
     list(APPEND _hpp ${_gen}/lcmtypes/motioncue/${t}.hpp)
     list(APPEND _py ${_gen}/python/motioncue/${t}.py)
     list(APPEND _lcm_files ${CMAKE_CURRENT_SOURCE_DIR}/lcm/types/${t}.lcm)
   endforeach()
+  foreach(t ${_lcm_types_v1})
+    list(APPEND _hpp_v1 ${_gen}/lcmtypes/motioncue_v1/${t}.hpp)
+    list(APPEND _lcm_files_v1 ${CMAKE_CURRENT_SOURCE_DIR}/lcm/types/v1/${t}.lcm)
+  endforeach()
   add_custom_command(
-    OUTPUT ${_hpp} ${_py}
+    OUTPUT ${_hpp} ${_py} ${_hpp_v1}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}/lcmtypes ${_gen}/python
-    COMMAND ${LCM_GEN} --cpp --cpp-hpath ${_gen}/lcmtypes ${_lcm_files}
+    COMMAND ${LCM_GEN} --cpp --cpp-hpath ${_gen}/lcmtypes ${_lcm_files} ${_lcm_files_v1}
     COMMAND ${LCM_GEN} --python --ppath ${_gen}/python ${_lcm_files}
-    DEPENDS ${_lcm_files}
+    DEPENDS ${_lcm_files} ${_lcm_files_v1}
     COMMENT "lcm-gen (LCM ${LCM_VERSION}): C++ and Python bindings of the motioncue messages")
-  add_custom_target(motioncue_lcmtypes_gen DEPENDS ${_hpp} ${_py})
+  add_custom_target(motioncue_lcmtypes_gen DEPENDS ${_hpp} ${_py} ${_hpp_v1})
   add_library(motioncue_lcmtypes INTERFACE)
   add_dependencies(motioncue_lcmtypes motioncue_lcmtypes_gen)
   target_include_directories(motioncue_lcmtypes INTERFACE $<BUILD_INTERFACE:${_gen}/lcmtypes>)
@@ -89,13 +99,26 @@ if(MOTIONCUE_BUILD_DAEMON)
   # Every user of the generated types needs -fno-strict-aliasing (docs/lcm.md; tested).
   target_compile_options(motioncue_lcmtypes INTERFACE -fno-strict-aliasing)
 
-  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp daemon/daemon.cpp daemon/receive_thread.cpp daemon/realtime_thread.cpp daemon/publish_thread.cpp
+  add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp
+                                      daemon/daemon.cpp daemon/receive_thread.cpp daemon/udp_receiver.cpp
+                                      daemon/realtime_thread.cpp daemon/publish_thread.cpp daemon/message_auth.cpp
                                       daemon/lcm_log.cpp)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(motioncue_daemon PUBLIC motioncue_core motioncue_config motioncue_tools motioncue_lcmtypes
-                        Threads::Threads PRIVATE motioncue_warnings)
+                        Threads::Threads PRIVATE OpenSSL::Crypto motioncue_warnings)
+  # The software version in platform_status_t: the project version and `git describe` at
+  # configure time (re-run cmake to refresh it).
+  execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE _git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_rc)
+  if(NOT _git_rc EQUAL 0 OR _git_describe STREQUAL "")
+    set(_git_describe "unknown")
+  endif()
+  set_source_files_properties(daemon/daemon.cpp daemon/realtime_thread.cpp PROPERTIES COMPILE_DEFINITIONS
+    "MOTIONCUE_VERSION=\"${PROJECT_VERSION}\";MOTIONCUE_GIT_DESCRIBE=\"${_git_describe}\"")
 
   # Other programs generate their own bindings from the installed .lcm files.
   install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/lcm)
   install(FILES ${_hpp} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/motioncue_lcmtypes/motioncue)
+  install(FILES ${_hpp_v1} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/motioncue_lcmtypes/motioncue_v1)
+  install(FILES ${_lcm_files_v1} DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/lcm/v1)
 endif()

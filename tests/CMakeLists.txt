@@ -31,6 +31,8 @@ if(MOTIONCUE_BUILD_TESTS)
     cueing/test_thesis_cases.cpp
     vehicle/test_half_car.cpp
     vehicle/test_head_motion.cpp
+    vehicle/test_specific_force.cpp
+    vehicle/test_angular_acceleration.cpp
     perception/test_vestibular.cpp
     engine/test_workspace_guard.cpp
     engine/test_engine.cpp

@@ -68,7 +68,7 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
   // The daemon's settings of the log's configuration (the engine's come with overrides in `c`).
   const DaemonParams dp = load_daemon_config(engine_config_path(a.engine.config())).daemon;
-  const LcmLog log = read_lcm_log(file, dp);
+  const LcmLog log = read_lcm_log(file, dp, c.platform.gravity);
   report::ReplayOptions opt;
   opt.out_dir = a.out;
   opt.decimate = a.decimate;

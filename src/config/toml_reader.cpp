@@ -397,6 +397,40 @@ std::vector<double> TomlSection::numbers(std::string_view key, std::size_t min_c
   return out;
 }
 
+std::optional<std::vector<std::string>> TomlSection::optional_strings(std::string_view key) const {
+  const toml::node* n = nod(get(key, false));
+  if (!n) return std::nullopt;
+  auto arr = n->as_array();
+  if (!arr) fail(key, "is " + type_name(*n) + " (" + show(*n) + "); must be an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& e = *arr->get(i);
+    auto str = e.as_string();
+    if (!str) fail(key, "element " + std::to_string(i + 1) + " is " + type_name(e) + " (" + show(e) + "); must be a string");
+    out.push_back(str->get());
+  }
+  return out;
+}
+
+std::optional<std::vector<std::int64_t>> TomlSection::optional_integers(std::string_view key, std::int64_t lo,
+                                                                       std::int64_t hi) const {
+  const toml::node* n = nod(get(key, false));
+  if (!n) return std::nullopt;
+  auto arr = n->as_array();
+  if (!arr) fail(key, "is " + type_name(*n) + " (" + show(*n) + "); must be an array of integers");
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& e = *arr->get(i);
+    auto v = e.as_integer();
+    if (!v) fail(key, "element " + std::to_string(i + 1) + " is " + type_name(e) + " (" + show(e) + "); must be an integer");
+    if (v->get() < lo || v->get() > hi)
+      fail(key, "element " + std::to_string(i + 1) + " is " + std::to_string(v->get()) + "; must be in [" +
+                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out.push_back(v->get());
+  }
+  return out;
+}
+
 std::vector<double> TomlSection::pairs(std::string_view key) const {
   const toml::node* n = nod(get(key, true));
   auto arr = n->as_array();

@@ -3,6 +3,7 @@
 // unknown and missing keys. Every error is a ConfigError naming file, line and key.
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
@@ -51,6 +52,10 @@ class TomlSection {
   std::optional<LegPoints> optional_points6(std::string_view key) const;
   Matrix3 mat3(std::string_view key) const;
   std::vector<double> numbers(std::string_view key, std::size_t min_count, Range r = Range::any()) const;
+  /// An array of strings (may be empty); nullopt when the key is absent.
+  std::optional<std::vector<std::string>> optional_strings(std::string_view key) const;
+  /// An array of integers in [lo, hi] (may be empty); nullopt when the key is absent.
+  std::optional<std::vector<std::int64_t>> optional_integers(std::string_view key, std::int64_t lo, std::int64_t hi) const;
   /// An array of [a, b] number pairs, flattened (a₁, b₁, a₂, b₂, …); at least one pair.
   std::vector<double> pairs(std::string_view key) const;
   bool has(std::string_view key) const;

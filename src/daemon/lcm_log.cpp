@@ -5,15 +5,62 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "motioncue/actuator_command_t.hpp"
+#include "motioncue/actuator_feedback_t.hpp"
 #include "motioncue/param_error.hpp"
+#include "motioncue/vehicle/specific_force.hpp"
 #include "motioncue/vehicle_state_t.hpp"
+#include "motioncue_v1/vehicle_state_t.hpp"
 
 namespace motioncue {
 
-LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params) {
+namespace {
+// A logged vehicle state of today's type or of round 1's (motioncue_v1: the fingerprints of
+// logs recorded before the round-2 schema change); nullopt when it is neither.
+std::optional<VehicleState> decode_vehicle_state(const void* data, int size, double gravity, std::int64_t& seq) {
+  VehicleState v;
+  vehicle_state_t m{};
+  if (m.decode(data, 0, size) == size) {
+    v.time = 1e-6 * double(m.utime);
+    const Vector3 f(m.specific_force_mps2[0], m.specific_force_mps2[1], m.specific_force_mps2[2]);
+    const Vector3 a = m.accel_kind == vehicle_state_t::SPECIFIC_FORCE
+                          ? acceleration_from_specific_force(f, m.roll_rad, m.pitch_rad, gravity)
+                          : Vector3(m.accel_mps2[0], m.accel_mps2[1], m.accel_mps2[2]);
+    for (int k = 0; k < 3; ++k) {
+      v.a_IVo_V[k] = a[k];
+      v.w_IV_V[k] = m.angular_velocity_radps[k];
+      v.dw_IV_V[k] = m.has_angular_accel ? m.angular_accel_radps2[k] : 0.0;
+    }
+    v.has_angular_acceleration = m.has_angular_accel != 0;
+    v.roll = m.roll_rad;
+    v.pitch = m.pitch_rad;
+    v.speed = m.speed_mps;
+    seq = m.seq;
+    return v;
+  }
+  motioncue_v1::vehicle_state_t o{};
+  if (o.decode(data, 0, size) == size) {
+    v.time = 1e-6 * double(o.utime);
+    for (int k = 0; k < 3; ++k) {
+      v.a_IVo_V[k] = o.accel_mps2[k];
+      v.w_IV_V[k] = o.angular_velocity_radps[k];
+      v.dw_IV_V[k] = o.has_angular_accel ? o.angular_accel_radps2[k] : 0.0;
+    }
+    v.has_angular_acceleration = o.has_angular_accel != 0;
+    v.roll = o.roll_rad;
+    v.pitch = o.pitch_rad;
+    v.speed = o.speed_mps;
+    seq = o.seq;
+    return v;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
   if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
   lcm_eventlog_t* log = lcm_eventlog_create(file.c_str(), "r");
   if (!log) throw ConfigError(file.string(), 0, "", "cannot open as an LCM log");
@@ -23,22 +70,19 @@ LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& param
     ++events;
     const std::string channel(e->channel, std::size_t(e->channellen));
     if (channel == params.vehicle_channel) {
-      vehicle_state_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen)) {
-        VehicleState v;
-        v.time = 1e-6 * double(m.utime);
-        for (int k = 0; k < 3; ++k) {
-          v.a_IVo_V[k] = m.accel_mps2[k];
-          v.w_IV_V[k] = m.angular_velocity_radps[k];
-          v.dw_IV_V[k] = m.has_angular_accel ? m.angular_accel_radps2[k] : 0.0;
-        }
-        v.has_angular_acceleration = m.has_angular_accel != 0;
-        v.roll = m.roll_rad;
-        v.pitch = m.pitch_rad;
-        v.speed = m.speed_mps;
-        out.samples.emplace(m.seq, v);  // the first of duplicates, as the daemon accepted it
-      } else {
+      std::int64_t seq = 0;
+      if (const auto v = decode_vehicle_state(e->data, int(e->datalen), gravity, seq))
+        out.samples.emplace(seq, *v);  // the first of duplicates, as the daemon accepted it
+      else
         ++out.decode_errors;
+    } else if (channel == params.feedback_channel && out.commands.empty()) {
+      // The actual lengths the daemon started from (startup "feedback"): the last before
+      // its first command.
+      actuator_feedback_t m{};
+      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen) && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
+        LegVector L;
+        for (int i = 0; i < int(kLegs); ++i) L[i] = m.length_m[i];
+        out.start_lengths = L;
       }
     } else if (channel == params.actuator_channel) {
       actuator_command_t m{};
@@ -72,6 +116,8 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
                                const std::function<void(const EngineOutput&, double)>& each) {
   if (log.commands.empty()) throw std::runtime_error("the log holds no actuator commands");
   LogReplayResult r;
+  const BaseState first = log.commands.front().state;
+  if (log.start_lengths && (first == BaseState::Parking || first == BaseState::Fault)) core.start_at(*log.start_lengths);
   VehicleState held;
   bool have = false;
   std::int64_t prev_tick = log.commands.front().tick - 1;

@@ -22,6 +22,17 @@ void MotionCore::reset() noexcept {
   ramp_from_ = ramp_to_ = park_;
   ramp_elapsed_ = ramp_duration_ = 1.0;
   ramp_done_ = true;
+  from_start_ = false;
+  angular_acceleration_.reset();
+}
+
+void MotionCore::start_at(const LegVector& lengths) noexcept {
+  engine_.reset_at(lengths);
+  last_state_ = BaseState::Starting;
+  ramp_from_ = ramp_to_ = engine_.output().legs_command.length;
+  ramp_elapsed_ = ramp_duration_ = 1.0;
+  ramp_done_ = true;
+  from_start_ = true;
   angular_acceleration_.reset();
 }
 
@@ -56,8 +67,19 @@ EngineStatus MotionCore::step(BaseState state, double cue_gain, const VehicleSta
       case BaseState::Engaging: start_ramp(neutral_, params_.engage_time); break;
       case BaseState::Engaged: engine_.restart_cueing(); break;
       case BaseState::Parking:
-      case BaseState::Fault: start_ramp(park_, params_.park_time); break;
-      case BaseState::Parked: break;
+      case BaseState::Fault: {
+        double duration = params_.park_time;
+        if (from_start_) {
+          const double d = (engine_.output().legs_command.length - park_).cwiseAbs().maxCoeff();
+          const double D = engine_.usable_stroke_max() - engine_.usable_stroke_min();
+          duration = std::max(dt, params_.park_time * std::sqrt(std::min(1.0, d / D)));
+          from_start_ = false;
+        }
+        start_ramp(park_, duration);
+        break;
+      }
+      case BaseState::Parked:
+      case BaseState::Starting: break;
     }
     last_state_ = state;
   }
@@ -89,6 +111,11 @@ EngineStatus MotionCore::step(BaseState state, double cue_gain, const VehicleSta
       ramp_done_ = ramp_elapsed_ >= ramp_duration_ && (c.length - ramp_to_).cwiseAbs().maxCoeff() < 1e-4 &&
                    c.velocity.cwiseAbs().maxCoeff() < 1e-3;
       return s;
+    }
+    case BaseState::Starting: {  // hold where it is
+      LegState p;
+      p.length = engine_.output().legs_command.length;
+      return engine_.step_legs(p);
     }
     case BaseState::Parked:
     default: {

@@ -10,10 +10,14 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <type_traits>
 #include <thread>
 #include <vector>
 
 #include "motioncue/actuator_command_t.hpp"
+#include "motioncue/actuator_feedback_t.hpp"
+#include "motioncue/daemon/message_auth.hpp"
 #include "motioncue/daemon/daemon.hpp"
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/engine_command_t.hpp"
@@ -23,12 +27,29 @@
 
 namespace motioncue::test {
 
+/// How a harness starts the daemon.
+struct HarnessOptions {
+  bool plant = true;
+  /// The harness plays the motion base: it publishes the actual lengths (the park position
+  /// unless `base_lengths` is set) at 100 Hz from the start, so the daemon (startup
+  /// "feedback") parks at once and is PARKED.
+  bool base_feedback = true;
+  std::optional<LegVector> base_lengths;
+  Startup startup = Startup::Feedback;
+  std::string auth_key;                 ///< raw key bytes (empty: no authentication)
+  std::string audit_log;
+  std::FILE* log = nullptr;             ///< the daemon's log lines (null: quiet unless MOTIONCUE_DAEMON_LOG)
+  double publisher_stall = 0.0;
+  std::function<void(DaemonParams&)> edit;
+};
+
 class DaemonHarness {
  public:
-  explicit DaemonHarness(bool plant = true) {
+  explicit DaemonHarness(bool plant = true) : DaemonHarness([&] { HarnessOptions o; o.plant = plant; return o; }()) {}
+  explicit DaemonHarness(const HarnessOptions& opt) : client_auth(opt.auth_key) {
     const DaemonConfig dc = load_daemon_config(config_dir() / "motioncue.toml");
     ec = dc.engine;
-    ec.plant_enabled = plant;
+    ec.plant_enabled = opt.plant;
     dp = dc.daemon;
     dp.lcm_url = "memq://";
     dp.engage_time = 1.0;
@@ -42,18 +63,30 @@ class DaemonHarness {
     // limits, continuity), never timing; the deadline-miss fault has its own test over UDP
     // (udp_integration.sh, run 2). The timing seen is printed when the harness ends.
     dp.deadline_misses_to_fault = 1000000;
+    dp.startup = opt.startup;
+    dp.auth_key = opt.auth_key;
+    dp.auth_key_file = opt.auth_key.empty() ? "" : "(test)";
+    dp.audit_log = opt.audit_log;
+    if (opt.edit) opt.edit(dp);
     daemon = std::make_unique<Daemon>(ec, dp);
     lcm_subscribe(daemon->lcm(), dp.actuator_channel.c_str(), &DaemonHarness::on_actuator, this);
     lcm_subscribe(daemon->lcm(), dp.status_channel.c_str(), &DaemonHarness::on_status, this);
-    runner = std::thread([this] {
+    runner = std::thread([this, opt] {
       DaemonRunOptions o;
-      o.quiet = std::getenv("MOTIONCUE_DAEMON_LOG") == nullptr;
+      o.quiet = opt.log == nullptr && std::getenv("MOTIONCUE_DAEMON_LOG") == nullptr;
+      o.log = opt.log;
       o.realtime = false;
+      o.test_publisher_stall = opt.publisher_stall;
       exit_code = daemon->run(o);
       finished = true;
     });
+    if (opt.base_feedback) {
+      LegVector L = opt.base_lengths.value_or(LegVector::Constant(dp.park_length));
+      start_base(L);
+    }
   }
   ~DaemonHarness() {
+    stop_base();
     stop_feeding();
     daemon->request_stop();
     if (runner.joinable()) runner.join();
@@ -63,19 +96,58 @@ class DaemonHarness {
   }
 
   // ---- the client ----
+  /// Publishes `m`; vehicle states and commands signed with the harness's key (if any).
   template <class Msg>
-  void publish(const std::string& channel, const Msg& m) {
+  void publish(const std::string& channel, const Msg& m, bool sign = true) {
     std::vector<std::uint8_t> buf(std::size_t(m.getEncodedSize()));
     m.encode(buf.data(), 0, int(buf.size()));
+    if (sign && (std::is_same_v<Msg, vehicle_state_t> || std::is_same_v<Msg, engine_command_t>)) {
+      std::lock_guard<std::mutex> g(auth_mutex);
+      client_auth.sign(channel.c_str(), buf.data(), buf.size());
+    }
     lcm_publish(daemon->lcm(), channel.c_str(), buf.data(), unsigned(buf.size()));
+  }
+  /// The motion base: publishes `lengths` as the actual ones at 100 Hz until stop_base().
+  void start_base(const LegVector& lengths) {
+    stop_base();
+    base_running = true;
+    base = std::thread([this, lengths] {
+      actuator_feedback_t f{};
+      f.valid = actuator_feedback_t::LENGTH_VALID;
+      for (int i = 0; i < 6; ++i) f.length_m[i] = lengths[i];
+      while (base_running) {
+        ++f.seq;
+        publish(dp.feedback_channel, f);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+  }
+  void stop_base() {
+    base_running = false;
+    if (base.joinable()) base.join();
   }
   void publish_raw(const std::string& channel, const std::vector<std::uint8_t>& bytes) {
     lcm_publish(daemon->lcm(), channel.c_str(), bytes.data(), unsigned(bytes.size()));
   }
-  void command(std::int32_t c) {
+  /// Sends an operator command; returns its command_id.
+  std::int64_t command(std::int32_t c, bool sign = true) {
     engine_command_t m{};
     m.command = c;
-    publish(dp.command_channel, m);
+    m.command_id = next_command_id++;
+    m.session_id = 77;
+    m.seq = m.command_id;
+    m.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    publish(dp.command_channel, m, sign);
+    return m.command_id;
+  }
+  /// Waits for the acknowledgement of command `id`; returns its result (-1: none in time).
+  int wait_ack(std::int64_t id, double timeout = 5.0) {
+    int result = -1;
+    wait_status([&](const platform_status_t& s) {
+      if (s.last_command_id == id) result = s.last_command_result;
+      return s.last_command_id == id;
+    }, timeout);
+    return result;
   }
   /// A vehicle state; `t` seconds on the sender's clock.
   static vehicle_state_t sample(std::int64_t seq, double t, double ax = 0.0, double ay = 0.0, double wz = 0.0) {
@@ -83,6 +155,7 @@ class DaemonHarness {
     v.utime = std::int64_t(t * 1e6);
     v.seq = seq;
     v.source_id = 7;
+    v.session_id = 1001;
     v.accel_mps2[0] = ax;
     v.accel_mps2[1] = ay;
     v.angular_velocity_radps[2] = wz;
@@ -212,8 +285,11 @@ class DaemonHarness {
     std::lock_guard<std::mutex> g(h->mutex);
     h->statuses.push_back(m);
   }
-  std::thread runner, feeder;
-  std::atomic<bool> feeding{false};
+  MessageAuth client_auth;
+  std::mutex auth_mutex;
+  std::thread runner, feeder, base;
+  std::atomic<bool> feeding{false}, base_running{false};
+  std::atomic<std::int64_t> next_command_id{1};
   std::atomic<std::int64_t> next_seq{0};
   std::mutex mutex;
   std::vector<actuator_command_t> actuators;

@@ -160,3 +160,50 @@ TEST_CASE("guard: running into a stroke end slows the leg smoothly", "[guard]") 
   CHECK(max_decel < 2.5);
   CHECK(guard.active_ticks() > 0);
 }
+
+TEST_CASE("guard: a leg reset outside the usable stroke is brought back in smoothly, never further out", "[guard]") {
+  // The actual lengths of a base that stopped in its margin (a restart after a crash): the
+  // reset keeps them, and the next steps move the legs back in within the limits.
+  const auto& m = test::default_platform();
+  const GuardParams gp;
+  WorkspaceGuard guard(m.limits(), gp, kDt);
+  const Limits l{m.limits().leg_length_min + gp.stroke_margin, m.limits().leg_length_max - gp.stroke_margin,
+                 m.limits().leg_velocity_max, m.limits().leg_acceleration_max};
+  LegVector start;
+  start << l.lo - 0.015, l.lo - 0.001, l.lo + 0.05, l.hi + 0.012, l.hi, 0.5 * (l.lo + l.hi);
+  guard.reset(start);
+  CHECK((guard.command().length - start).cwiseAbs().maxCoeff() == 0.0);  // not clamped
+  // Two requests: hold where you are (the PARKED hold), then the park position.
+  LegState hold;
+  hold.length = start;
+  LegState prev = guard.command();
+  for (int i = 0; i < 200; ++i) {
+    const LegState& c = guard.step(hold);
+    for (int k = 0; k < 6; ++k) REQUIRE(c.length[k] == Approx(start[k]).margin(1e-12));
+    prev = c;
+  }
+  LegState park;
+  park.length.setConstant(l.lo + 0.005);
+  LegVector lo_seen = start, hi_seen = start;
+  for (int i = 0; i < 5000; ++i) {
+    const LegState& c = guard.step(park);
+    REQUIRE(c.length.allFinite());
+    REQUIRE(c.velocity.cwiseAbs().maxCoeff() <= l.vmax * (1 + 1e-12));
+    REQUIRE(c.acceleration.cwiseAbs().maxCoeff() <= l.amax * (1 + 1e-12));
+    REQUIRE((c.length - prev.length).cwiseAbs().maxCoeff() <= l.vmax * kDt + 0.5 * l.amax * kDt * kDt + 1e-12);
+    REQUIRE((c.velocity - prev.velocity).cwiseAbs().maxCoeff() <= l.amax * kDt * (1 + 1e-12));
+    for (int k = 0; k < 6; ++k) {
+      // Outside the stroke a leg only ever moves inwards.
+      if (start[k] < l.lo) REQUIRE(c.length[k] >= lo_seen[k] - 1e-15);
+      if (start[k] > l.hi) REQUIRE(c.length[k] <= hi_seen[k] + 1e-15);
+      lo_seen[k] = std::max(lo_seen[k], std::min(c.length[k], l.lo));
+      hi_seen[k] = std::min(hi_seen[k], std::max(c.length[k], l.hi));
+    }
+    prev = c;
+  }
+  // At the park position, at rest, and inside the stroke from then on.
+  CHECK((guard.command().length - park.length).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(guard.command().velocity.cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(guard.command().length.minCoeff() >= l.lo);
+  CHECK(guard.command().length.maxCoeff() <= l.hi);
+}

@@ -1,9 +1,12 @@
 #pragma once
 /// \file
 /// motioncued's runtime: the engine at 1 kHz beside a driving simulator, over LCM.
-///  - receive thread: LCM handle loop; decodes and checks vehicle states (finite, sane
-///    magnitudes, increasing seq, one source) and operator commands; hands the newest
-///    accepted sample to the loop through a lock-free mailbox, commands through a queue;
+///  - receive thread: its own socket for udpm:// (bound to the group, filtered by interface,
+///    destination and sender; LCM fragments and non-LCM datagrams dropped unread), LCM's
+///    handle loop for memq://; decodes, authenticates and checks vehicle states (finite,
+///    sane magnitudes, one source, sessions and sequences), operator commands and the
+///    actual leg lengths; hands the newest accepted sample to the loop through a lock-free
+///    mailbox, commands through a queue;
 ///  - real-time thread: wakes on absolute CLOCK_MONOTONIC deadlines (clock_nanosleep),
 ///    runs the motion-base state machine and one engine tick, hands the actuator command
 ///    and (at status_rate) a status snapshot to the publisher through lock-free queues. It
@@ -12,6 +15,7 @@
 ///    the loop queued (stderr).
 /// docs/daemon.md describes the states, the watchdog, input checks and late ticks.
 
+#include <cstdio>
 #include <memory>
 
 #include "motioncue/daemon/daemon_params.hpp"
@@ -36,6 +40,8 @@ struct DaemonRunOptions {
   double duration = 0.0;      ///< s; > 0: request a stop after this long (tests, latency runs)
   bool quiet = false;         ///< no log lines
   bool realtime = true;       ///< ask for SCHED_FIFO and mlockall (DaemonParams::realtime_priority)
+  std::FILE* log = nullptr;   ///< where the log lines go (null: stderr)
+  double test_publisher_stall = 0.0;  ///< s; tests only: the publisher stops this long once, after its first status
 };
 
 class Daemon {
@@ -58,6 +64,8 @@ class Daemon {
   long ticks() const noexcept;
   /// After run(): the loop's timing.
   DaemonTiming timing() const;
+  /// "0.1.0 <git describe>" of this build (also in platform_status_t.software_version).
+  static const char* version() noexcept;
   /// The daemon's LCM handle: with memq:// an in-process client must publish and subscribe
   /// on it (subscribe before run(); the receive thread dispatches).
   lcm_t* lcm() const noexcept;

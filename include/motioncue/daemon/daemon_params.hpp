@@ -1,15 +1,24 @@
 #pragma once
 /// \file
-/// The daemon's own settings: transport, motion-base timing and input checks. The
-/// `[daemon]` table of the engine TOML (config/motioncue.toml; keys in docs/config.md).
+/// The daemon's own settings: transport, access control, motion-base timing, start-up and
+/// input checks. The `[daemon]` table of the engine TOML (config/motioncue.toml; keys in
+/// docs/config.md).
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "motioncue/engine/engine_params.hpp"
 #include "motioncue/param_error.hpp"
 
 namespace motioncue {
+
+/// What the daemon commands before it knows where the legs are (docs/daemon.md, Start-up).
+enum class Startup : std::uint8_t {
+  Feedback,  ///< nothing until actuator_feedback_t gives the actual lengths, then park from there
+  Park,      ///< a base that parks itself: nothing until the first ENGAGE (from the park position)
+};
 
 struct DaemonParams {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
@@ -17,6 +26,7 @@ struct DaemonParams {
   std::string actuator_channel = "MOTIONCUE_ACTUATORS";
   std::string status_channel = "MOTIONCUE_STATUS";
   std::string command_channel = "MOTIONCUE_COMMAND";
+  std::string feedback_channel = "MOTIONCUE_ACTUATOR_FEEDBACK";
   double status_rate = 50.0;         ///< Hz
   double engage_time = 3.0;          ///< s, park position → neutral (minimum-jerk ramp)
   double park_time = 3.0;            ///< s, current position → park position
@@ -32,6 +42,27 @@ struct DaemonParams {
   double max_speed = 150.0;          ///< m/s
   int realtime_priority = 80;        ///< SCHED_FIFO priority asked for (0: do not ask)
 
+  // Sessions and sequences (docs/daemon.md, Input checks).
+  std::int64_t seq_window = 1000;    ///< samples: a seq further ahead of the last accepted one is rejected
+  int seq_relock_samples = 5;        ///< consecutive consistent samples that re-lock a rejected sequence
+
+  // Start-up (docs/daemon.md, Start-up).
+  Startup startup = Startup::Feedback;
+
+  // Access control (docs/daemon.md, Security). udpm:// only, except the two allow-lists
+  // and authentication, which apply to every transport.
+  std::string interface = "lo";      ///< the interface datagrams must arrive on (and the group is joined on)
+  /// IPv4 senders allowed, "a.b.c.d" or "a.b.c.d/n" (empty: any sender on the interface).
+  std::vector<std::string> allowed_senders = {"127.0.0.0/8"};
+  /// source_ids the daemon cues (empty: any).
+  std::vector<std::int64_t> allowed_source_ids;
+  std::string auth_key_file;         ///< shared HMAC-SHA256 key (empty: no authentication)
+  std::string auth_key;              ///< the key's bytes, read from auth_key_file by load_daemon_config
+  double command_max_age = 10.0;     ///< s, |command utime − daemon wall clock| allowed when authenticated
+  int receive_buffer_bytes = 8 << 20;///< SO_RCVBUF of the receive socket (bytes)
+
+  std::string audit_log;             ///< append-only file of every command received (empty: none)
+
   /// Checks everything against the engine's parameters (the guard's usable stroke, the leg
   /// limits, the tick); the field names the member. (Loaded and checked with the engine
   /// file by motioncue/config/daemon_config.hpp.)
@@ -41,5 +72,12 @@ struct DaemonParams {
     return e.guard.usable_stroke_min(e.platform.limits) + 0.005;
   }
 };
+
+/// An IPv4 network "a.b.c.d" or "a.b.c.d/n" (host byte order); nullopt when malformed.
+struct Ipv4Network {
+  std::uint32_t address = 0, mask = 0;
+  bool contains(std::uint32_t a) const noexcept { return (a & mask) == (address & mask); }
+};
+std::optional<Ipv4Network> parse_ipv4_network(const std::string& text);
 
 }  // namespace motioncue

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,11 +29,16 @@ struct LoggedCommand {
 struct LcmLog {
   std::map<std::int64_t, VehicleState> samples;  ///< vehicle_state_t by seq (time = utime in s)
   std::vector<LoggedCommand> commands;           ///< actuator_command_t in log order
+  /// The last actuator_feedback_t lengths before the first command (a start from feedback).
+  std::optional<LegVector> start_lengths;
   long decode_errors = 0;
 };
 
-/// Reads the vehicle states and actuator commands of a log (channels as in `params`).
-LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params);
+/// Reads the vehicle states and actuator commands of a log (channels as in `params`). Vehicle
+/// states of today's vehicle_state_t and of round 1's (package motioncue_v1, the fingerprint
+/// before the round-2 schema change) are both read; a specific force is turned into the
+/// acceleration with `gravity` (m/s²).
+LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity = 9.81);
 
 struct LogReplayResult {
   long ticks = 0;            ///< commands replayed
@@ -41,7 +47,8 @@ struct LogReplayResult {
   double max_length_diff = 0.0, max_velocity_diff = 0.0, max_force_diff = 0.0, max_actual_diff = 0.0;
 };
 
-/// Runs `core` (fresh: parked, as the daemon starts) tick by tick on the logged states, gains
+/// Runs `core` (fresh: parked; or where the logged feedback put the legs when the log starts
+/// parking from there) tick by tick on the logged states, gains
 /// and samples and compares with the logged commands; `each` sees every tick's engine
 /// output and the wall time its tick took (s).
 LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,

@@ -3,19 +3,23 @@
 /// The states a trusted motion base has (docs/daemon.md has the table; tests/daemon tests
 /// it row by row):
 ///
+///   STARTING --legs known (startup "feedback")--> PARKING (from where the legs are)
+///   STARTING --ENGAGE (startup "park": the base parked itself)--> ENGAGING
 ///   PARKED --ENGAGE (input fresh, no fault)--> ENGAGING --ramp done--> ENGAGED
 ///   ENGAGING, ENGAGED --PARK, stop--> PARKING --ramp done--> PARKED
 ///   any --fault--> FAULT (parks smoothly, latches) --RESET (at park)--> PARKED
 ///
 /// Commands not valid in the current state are rejected and counted, the state unchanged.
-/// It never resumes cueing by itself: only ENGAGE leaves PARKED. Pure logic, real-time safe.
+/// It never resumes cueing by itself: only ENGAGE leaves PARKED. In STARTING nothing is
+/// commanded: faults latch but the state stays until the legs are known. Pure logic,
+/// real-time safe.
 
 #include <cstdint>
 
 namespace motioncue {
 
 /// Values match platform_status_t's constants.
-enum class BaseState : std::int8_t { Parked = 0, Engaging = 1, Engaged = 2, Parking = 3, Fault = 4 };
+enum class BaseState : std::int8_t { Parked = 0, Engaging = 1, Engaged = 2, Parking = 3, Fault = 4, Starting = 5 };
 /// Values match engine_command_t's constants.
 enum class BaseCommand : std::int32_t { Engage = 1, Park = 2, Reset = 3 };
 
@@ -35,6 +39,7 @@ inline const char* to_string(BaseState s) noexcept {
     case BaseState::Engaged: return "ENGAGED";
     case BaseState::Parking: return "PARKING";
     case BaseState::Fault: return "FAULT";
+    case BaseState::Starting: return "STARTING";
   }
   return "?";
 }
@@ -51,6 +56,19 @@ struct BaseConditions {
 
 class MotionBaseStateMachine {
  public:
+  /// Starts in PARKED (a base known to be at park, e.g. the log replay and the tests of the
+  /// transitions) or in STARTING; `engage_from_starting`: ENGAGE leaves STARTING (startup
+  /// "park": the base parked itself).
+  explicit MotionBaseStateMachine(bool starting = false, bool engage_from_starting = false) noexcept
+      : state_(starting ? BaseState::Starting : BaseState::Parked), engage_from_starting_(engage_from_starting) {}
+
+  /// STARTING → PARKING once the actual leg lengths are known (startup "feedback"; FAULT
+  /// when a fault latched meanwhile: it parks as well). False in any other state.
+  bool legs_known() noexcept {
+    if (state_ != BaseState::Starting) return false;
+    return go(faults_ ? BaseState::Fault : BaseState::Parking);
+  }
+
   /// An operator command; true if accepted (the state may change at once).
   bool command(BaseCommand c, const BaseConditions& in) noexcept {
     const bool accepted = apply(c, in);
@@ -68,6 +86,10 @@ class MotionBaseStateMachine {
     std::int32_t raised = in.new_faults;
     if (in.input_timed_out && (state_ == BaseState::Engaging || state_ == BaseState::Engaged))
       raised |= kFaultInputTimeout;
+    if (state_ == BaseState::Starting) {  // nothing commanded yet: latch, stay
+      faults_ |= raised;
+      return;
+    }
     if (raised) {
       faults_ |= raised;
       if (state_ != BaseState::Fault) go(BaseState::Fault);
@@ -95,20 +117,26 @@ class MotionBaseStateMachine {
   long rejected_commands() const noexcept { return rejected_; }
   /// With a stop requested: nothing moves any more, the process may exit.
   bool may_exit(const BaseConditions& in) const noexcept {
-    return in.stop_requested && in.at_park && (state_ == BaseState::Parked || state_ == BaseState::Fault);
+    return in.stop_requested &&
+           (state_ == BaseState::Starting || (in.at_park && (state_ == BaseState::Parked || state_ == BaseState::Fault)));
   }
 
  private:
   bool apply(BaseCommand c, const BaseConditions& in) noexcept {
     switch (c) {
       case BaseCommand::Engage:
-        if (state_ == BaseState::Parked && faults_ == 0 && in.input_fresh && !in.stop_requested && in.at_park)
+        if (((state_ == BaseState::Parked && in.at_park) || (state_ == BaseState::Starting && engage_from_starting_)) &&
+            faults_ == 0 && in.input_fresh && !in.stop_requested)
           return go(BaseState::Engaging);
         break;
       case BaseCommand::Park:
         if (state_ == BaseState::Engaging || state_ == BaseState::Engaged) return go(BaseState::Parking);
         break;
       case BaseCommand::Reset:
+        if (state_ == BaseState::Starting && faults_ != 0) {  // faults latched before anything moved
+          faults_ = 0;
+          return true;
+        }
         if (state_ == BaseState::Fault && in.at_park) {
           faults_ = 0;
           return go(BaseState::Parked);
@@ -122,6 +150,7 @@ class MotionBaseStateMachine {
     return true;
   }
   BaseState state_ = BaseState::Parked;
+  bool engage_from_starting_ = false;
   std::int32_t faults_ = 0;
   long rejected_ = 0;
   bool entered_by_command_ = false;

@@ -8,6 +8,7 @@
 ///    gain (the washout restarts at neutral on entry);
 ///  - PARKING and FAULT: a quintic ramp from the current position to park, through the
 ///    workspace guard (which absorbs the velocity the platform had).
+///  - STARTING: nothing is commanded (the daemon publishes no command): held.
 /// Every state goes through the engine's guard, servo and plant. Real-time safe.
 
 #include "motioncue/daemon/daemon_params.hpp"
@@ -23,6 +24,14 @@ class MotionCore {
 
   /// Parked at rest.
   void reset() noexcept;
+  /// At rest where the legs are (`lengths`, m: the actual lengths a base reported, possibly
+  /// outside the guard's usable stroke), before anything was commanded; the next PARKING
+  /// ramps from there (the guard brings a leg outside its stroke back in smoothly), over
+  /// park_time·√(d/D) for a largest leg distance d to park (D: the usable stroke), which
+  /// keeps the ramp's peak velocity and acceleration within what park_time allows for D, and
+  /// ends at once when the legs are at park already. The twin (plant on) starts there too.
+  /// Real-time safe.
+  void start_at(const LegVector& lengths) noexcept;
 
   /// One tick in `state` (entry actions run when it differs from the last tick's), with the
   /// cue gain and the held vehicle sample (used in ENGAGED only; `have_sample` false means
@@ -48,6 +57,7 @@ class MotionCore {
   LegVector ramp_from_ = LegVector::Zero(), ramp_to_ = LegVector::Zero();
   double ramp_duration_ = 1.0, ramp_elapsed_ = 0.0;
   bool ramp_done_ = true;
+  bool from_start_ = false;  // the next PARKING/FAULT ramp starts from start_at()
   // The vehicle's angular acceleration from distinct samples (the blended input then
   // carries it, scaled by the gain).
   AngularAccelerationEstimate angular_acceleration_;

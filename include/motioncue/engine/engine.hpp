@@ -37,7 +37,8 @@ class Engine {
   /// Neutral pose, at rest, filters and counters cleared.
   void reset() noexcept;
 
-  /// At rest at the leg lengths `lengths` (clamped into the guard's usable stroke), e.g. the
+  /// At rest at the leg lengths `lengths` (where they are: a leg outside the guard's usable
+  /// stroke is brought back in smoothly by the guard, never moved at once), e.g. the
   /// park position of a motion base; filters and counters cleared. Real-time safe.
   void reset_at(const LegVector& lengths) noexcept;
 

@@ -44,9 +44,13 @@ class WorkspaceGuard {
     reset(LegVector::Constant(0.5 * (lo_ + hi_)));
   }
 
-  /// At rest at `length` (clamped into the usable stroke).
+  /// At rest at `length`, where the legs are: a leg outside the usable stroke (e.g. the
+  /// actual length of a base that stopped in its margin) is not moved there at once, it is
+  /// taken back in smoothly by the next steps (never further out, within the velocity and
+  /// acceleration limits). Non-finite lengths are taken as the middle of the stroke.
   void reset(const LegVector& length) noexcept {
-    for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k) out_.length[k] = std::clamp(length[k], lo_, hi_);
+    for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k)
+      out_.length[k] = std::isfinite(length[k]) ? length[k] : 0.5 * (lo_ + hi_);
     out_.velocity.setZero();
     out_.acceleration.setZero();
     mean_acceleration_.setZero();
@@ -117,8 +121,9 @@ class WorkspaceGuard {
         const bool by_vel = (a == (vmax - v) / dt || a == (-vmax - v) / dt);
         f = (f & kGuardInvalidInput) | (by_accel ? kGuardAcceleration : (by_vel ? kGuardVelocity : kGuardStroke));
       }
-      // Exact integration of the double integrator over the tick.
-      set(k, std::clamp(L + v * dt + 0.5 * a * dt * dt, lo_, hi_), v + a * dt, a, a);
+      // Exact integration of the double integrator over the tick (a leg that started
+      // outside the usable stroke may stay out there while it is brought back in).
+      set(k, std::clamp(L + v * dt + 0.5 * a * dt * dt, std::min(lo_, L), std::max(hi_, L)), v + a * dt, a, a);
       flags_[std::size_t(k)] = f;
       active_ = true;
     }
