@@ -114,8 +114,9 @@ void Daemon::Impl::take_commands(BaseConditions& c) noexcept {
       ++pre_rejected;
     } else {
       const bool ok = sm.command(BaseCommand(m.command), c);  // unknown values are rejected too
-      result = ok ? platform_status_t::ACCEPTED
-                  : (m.command >= 1 && m.command <= 3 ? platform_status_t::REJECTED_STATE : platform_status_t::REJECTED_UNKNOWN);
+      result = ok ? std::int8_t(platform_status_t::ACCEPTED)
+                  : std::int8_t(m.command >= 1 && m.command <= 3 ? std::int8_t(platform_status_t::REJECTED_STATE)
+                                                                 : std::int8_t(platform_status_t::REJECTED_UNKNOWN));
     }
     last_command_id = m.id;
     last_command = m.command;

@@ -166,3 +166,53 @@ TEST_CASE("state machine: timers, faults and stops", "[daemon][statemachine]") {
     }
   }
 }
+
+TEST_CASE("state machine: STARTING commands nothing; the legs known, it parks; with startup park ENGAGE leaves it", "[daemon][statemachine]") {
+  BaseConditions ok = fresh_at_park();
+  {  // startup "feedback"
+    MotionBaseStateMachine m(/*starting=*/true, /*engage_from_starting=*/false);
+    CHECK(m.state() == S::Starting);
+    CHECK_FALSE(m.command(BaseCommand::Engage, ok));
+    CHECK_FALSE(m.command(BaseCommand::Park, ok));
+    CHECK_FALSE(m.command(BaseCommand::Reset, ok));
+    BaseConditions f;
+    f.new_faults = kFaultDeadlineMisses;
+    m.update(f);
+    CHECK(m.state() == S::Starting);  // latched, but nothing moves
+    CHECK(m.faults() == kFaultDeadlineMisses);
+    CHECK(m.legs_known());
+    CHECK(m.state() == S::Fault);  // parks, and holds the fault
+    CHECK_FALSE(m.legs_known());
+  }
+  {
+    MotionBaseStateMachine m(true, false);
+    CHECK(m.legs_known());
+    CHECK(m.state() == S::Parking);
+    BaseConditions done;
+    done.ramp_done = true;  // a stale "ramp done" of the tick the legs became known
+    m.update(done);
+    CHECK(m.state() == S::Parking);  // the entry tick starts the ramp first
+    m.update(done);
+    CHECK(m.state() == S::Parked);
+  }
+  {  // startup "park"
+    MotionBaseStateMachine m(true, true);
+    BaseConditions stale = ok;
+    stale.input_fresh = false;
+    CHECK_FALSE(m.command(BaseCommand::Engage, stale));
+    BaseConditions f;
+    f.new_faults = kFaultDeadlineMisses;
+    m.update(f);
+    CHECK_FALSE(m.command(BaseCommand::Engage, ok));  // a latched fault first needs RESET
+    CHECK(m.command(BaseCommand::Reset, ok));
+    CHECK(m.state() == S::Starting);
+    CHECK(m.command(BaseCommand::Engage, ok));
+    CHECK(m.state() == S::Engaging);
+  }
+  {  // a stop in STARTING exits at once: nothing was commanded
+    MotionBaseStateMachine m(true, false);
+    BaseConditions stop;
+    stop.stop_requested = true;
+    CHECK(m.may_exit(stop));
+  }
+}

@@ -66,6 +66,7 @@ class MotionBaseStateMachine {
   /// when a fault latched meanwhile: it parks as well). False in any other state.
   bool legs_known() noexcept {
     if (state_ != BaseState::Starting) return false;
+    entered_by_command_ = true;  // its entry tick (the ramp starts) before a ramp can be done
     return go(faults_ ? BaseState::Fault : BaseState::Parking);
   }
 
