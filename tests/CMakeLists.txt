@@ -71,7 +71,14 @@ if(MOTIONCUE_BUILD_TESTS)
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/udp_integration.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 120 LABELS daemon)
+    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 180 LABELS daemon)
+    # Issue 13's fault injection against the real daemon over UDP on lo: bad seqs, restarts,
+    # takeover attempts, oversized fragments, refused and forged senders, spoofed sources
+    # with and without HMAC, SIGHUP/SIGQUIT, SIGKILL and restart with a base simulator, a
+    # 50 kHz flood, motioncuectl and the audit log. Prints the measured figures.
+    add_test(NAME daemon_fault_injection
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/fault_injection.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon)
   endif()
 
   # Allocation tests: their own binary, with malloc and operator new interposed.

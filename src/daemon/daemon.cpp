@@ -3,6 +3,8 @@
 #include "daemon_impl.hpp"
 
 #include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 
 #include <chrono>
 #include <thread>
@@ -39,8 +41,23 @@ Daemon::Impl::Impl(const EngineParams& e, const DaemonParams& d)
       gate(InputGateParams{d.seq_window, d.seq_relock_samples, 0.5 * d.input_fade_after, d.input_park_after,
                            d.allowed_source_ids}) {
   std::strncpy(version, Daemon::version(), sizeof version - 1);
-  for (const std::string& a : d.allowed_senders)
-    if (auto n = parse_ipv4_network(a)) allowed_senders.push_back(*n);
+  for (const std::string& a : d.allowed_senders) {
+    if (a == "local") {
+      // This host: the loopback network and every IPv4 address of its interfaces (LCM sends
+      // multicast on lo from the host's primary address, not from 127.0.0.1).
+      allowed_senders.push_back(*parse_ipv4_network("127.0.0.0/8"));
+      ifaddrs* list = nullptr;
+      if (getifaddrs(&list) == 0) {
+        for (ifaddrs* i = list; i; i = i->ifa_next)
+          if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET)
+            allowed_senders.push_back(
+                Ipv4Network{ntohl(reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr.s_addr), ~std::uint32_t(0)});
+        freeifaddrs(list);
+      }
+    } else if (auto n = parse_ipv4_network(a)) {
+      allowed_senders.push_back(*n);
+    }
+  }
   const bool udpm = d.lcm_url.rfind("udpm://", 0) == 0;
   if (udpm) {
     const auto url = parse_udpm_url(d.lcm_url);

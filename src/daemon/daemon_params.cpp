@@ -74,8 +74,8 @@ std::optional<ParamError> DaemonParams::validate(const DaemonParams& d, const En
   if (d.interface.empty() || d.interface.size() >= 16)
     return ParamError{"interface", "is \"" + d.interface + "\"; must be an interface name (1 to 15 characters, e.g. \"lo\")"};
   for (const std::string& a : d.allowed_senders)
-    if (!parse_ipv4_network(a))
-      return ParamError{"allowed_senders", "holds \"" + a + "\"; each must be an IPv4 address \"a.b.c.d\" or network \"a.b.c.d/n\" (n in [0, 32])"};
+    if (a != "local" && !parse_ipv4_network(a))
+      return ParamError{"allowed_senders", "holds \"" + a + "\"; each must be \"local\" (this host's addresses), an IPv4 address \"a.b.c.d\" or a network \"a.b.c.d/n\" (n in [0, 32])"};
   if (!d.auth_key_file.empty() && !(d.auth_key.size() >= 32 && d.auth_key.size() <= 64))
     return ParamError{"auth_key_file", "holds a key of " + std::to_string(d.auth_key.size()) + " bytes; must be 32 to 64 bytes (64 to 128 hex digits)"};
   if (!(d.command_max_age > 0.0 && d.command_max_age <= 3600.0))

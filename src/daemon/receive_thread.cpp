@@ -52,20 +52,23 @@ void Daemon::Impl::handle_datagram(const Datagram& d) {
   }
   bool allowed = allowed_senders.empty();
   for (const Ipv4Network& n : allowed_senders) allowed = allowed || n.contains(d.sender);
-  if (!allowed) sender_not_allowed.fetch_add(1, std::memory_order_relaxed);
   dispatch(m.channel, m.payload, m.payload_size, d.sender, allowed);
 }
 
 void Daemon::Impl::dispatch(const char* channel, const std::uint8_t* data, std::size_t size, std::uint32_t sender,
                             bool sender_allowed) {
   const double now = mono_now();
-  if (dp.command_channel == channel) {
+  const bool command = dp.command_channel == channel, vehicle = dp.vehicle_channel == channel,
+             feedback = dp.feedback_channel == channel;
+  if (!sender_allowed && (command || vehicle || feedback)) sender_not_allowed.fetch_add(1, std::memory_order_relaxed);
+  if (command) {
     handle_command(data, size, sender, sender_allowed);  // audited and acknowledged even when refused
   } else if (!sender_allowed) {
+    if (!vehicle && !feedback) other_channels.fetch_add(1, std::memory_order_relaxed);
     return;
-  } else if (dp.vehicle_channel == channel) {
+  } else if (vehicle) {
     handle_vehicle(data, size, now);
-  } else if (dp.feedback_channel == channel) {
+  } else if (feedback) {
     handle_feedback(data, size, now);
   } else {
     other_channels.fetch_add(1, std::memory_order_relaxed);  // our own output looped back, others' traffic

@@ -11,6 +11,7 @@ Exit status 0 when every check passed."""
 import argparse
 import math
 import os
+import random
 import signal
 import sys
 import threading
@@ -57,6 +58,7 @@ def main():
     from motioncue import actuator_command_t, engine_command_t, platform_status_t, vehicle_state_t
 
     lc = lcm.LCM(a.url)
+    session = random.getrandbits(62)
     lock = threading.Lock()
     ticks, bad, published, latencies = [], [], {}, []
     last_cmd = {}  # tick -> (lengths, velocities), for the continuity check
@@ -124,11 +126,14 @@ def main():
     def send(cmd):
         c = engine_command_t()
         c.utime = int(time.time() * 1e6)
+        c.command_id = random.getrandbits(62) + 1
+        c.session_id = session
         c.command = cmd
         lc.publish("MOTIONCUE_COMMAND", c.encode())
 
     v = vehicle_state_t()
     v.source_id = 4242
+    v.session_id = session  # a new one per run: the daemon sees a sender restart, never a lock-out
     v.speed_mps = 10.0
     t0 = time.monotonic()
     seq = 0

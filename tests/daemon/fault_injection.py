@@ -296,7 +296,8 @@ class Run:
         self.log.close()
 
     def log_text(self):
-        self.log.flush()
+        if not self.log.closed:
+            self.log.flush()
         return open(self.log.name).read()
 
 
@@ -430,7 +431,9 @@ def case_takeover(ctx):
         if not s or not (s.faults & T.platform_status_t.FAULT_INPUT_TIMEOUT):
             fails.append("did not fault on the engaged source's silence: %s" % describe(run.obs.last()))
         with run.obs.lock:
-            cued_other = [c for c in run.obs.cmds if c[2] >= 10**12]
+            # Once parked in FAULT the other source may be the input (not cued: only RESET
+            # and ENGAGE would cue it); while ENGAGING/ENGAGED never.
+            cued_other = [c for c in run.obs.cmds if c[2] >= 10**12 and c[1] in (T.platform_status_t.ENGAGING, T.platform_status_t.ENGAGED)]
             engaged_after = [c for c in run.obs.cmds if s and c[0] > s.tick and c[1] == T.platform_status_t.ENGAGED]
         if cued_other or engaged_after:
             fails.append("the other source was cued (%d commands)" % len(cued_other))
@@ -501,9 +504,11 @@ def case_unicast_and_spoofed_sender(ctx):
         s = run.obs.wait(lambda s: s.last_command_id == cid, 3)
         if not s or s.last_command_result != T.platform_status_t.REJECTED_SOURCE or s.state != T.platform_status_t.ENGAGED:
             fails.append("a command from a refused sender was not refused: %s" % describe(s))
-        # A non-loopback source address on a raw socket (root only): 192.0.2.1, the
-        # documentation network, to the group on lo — the packet never leaves this host.
+        # A source address that is not this host's, on a raw socket (root only), to the group
+        # on lo: the packet never leaves this host. The address: one of the documentation
+        # networks that this host cannot bind (so it is not one of its own).
         raw_sent = 0
+        spoofed = foreign_address()
         try:
             r = socket.socket(socket.AF_INET, socket.SOCK_RAW, socket.IPPROTO_RAW)
             r.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_IF, socket.inet_aton("127.0.0.1"))
@@ -513,7 +518,7 @@ def case_unicast_and_spoofed_sender(ctx):
             payload = lc02(CH_CMD, c.encode())
             udp = struct.pack(">HHHH", 40000, run.port, 8 + len(payload), 0) + payload
             ip = struct.pack(">BBHHHBBH4s4s", 0x45, 0, 20 + len(udp), 1, 0, 1, socket.IPPROTO_UDP, 0,
-                             socket.inet_aton("192.0.2.1"), socket.inet_aton(GROUP))
+                             socket.inet_aton(spoofed), socket.inet_aton(GROUP))
             for _ in range(5):
                 r.sendto(ip + udp, (GROUP, 0))
                 raw_sent += 1
@@ -523,9 +528,23 @@ def case_unicast_and_spoofed_sender(ctx):
         s = run.obs.last()
         if s.state != T.platform_status_t.ENGAGED:
             fails.append("a spoofed non-loopback sender was obeyed: %s" % describe(s))
-        ctx.figure("access: unicast ignored; refused senders %d (raw non-loopback datagrams sent: %d); state ENGAGED" % (
-            s.sender_not_allowed, raw_sent))
+        if raw_sent and s.sender_not_allowed < 6:
+            fails.append("the spoofed datagrams were not counted as refused senders: %s" % describe(s))
+        ctx.figure("access: unicast ignored; refused senders %d (raw datagrams from %s, not this host: %d); state ENGAGED" % (
+            s.sender_not_allowed, spoofed, raw_sent))
     with_run(ctx, "unicast_and_spoofed_sender", body, keys={"allowed_senders": '["127.0.0.1/32"]'})
+
+
+def foreign_address():
+    for a in ("198.51.100.77", "203.0.113.77", "192.0.2.177"):
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            s.bind((a, 0))
+        except OSError:
+            return a  # not an address of this host
+        finally:
+            s.close()
+    raise RuntimeError("no foreign documentation address found")
 
 
 def case_spoof_no_hmac(ctx):

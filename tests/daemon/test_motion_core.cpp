@@ -129,6 +129,54 @@ TEST_CASE("input conditioner: fades out on silence, back in on resumption, holds
   CHECK(c.resets() == 1);
 }
 
+TEST_CASE("input conditioner: the fade runs on time, not on ticks (late ticks do not slow it)", "[daemon][core]") {
+  // The same fade with ticks 1 ms apart and with ticks 5 ms apart (missed deadlines): the
+  // gain reaches 1 after the same time, input_fade_time, in both.
+  for (const double tick : {1e-3, 5e-3}) {
+    INFO("tick " << tick);
+    InputConditioner c(0.1, 0.5, 1e-3);
+    ReceivedSample s;
+    s.seq = 1;
+    double t = 0.0, full_at = -1.0;
+    for (int i = 0; t < 2.0; ++i, t += tick) {
+      s.receive_time = t;
+      s.seq = i;
+      c.receive(s);
+      c.tick(t);
+      if (full_at < 0.0 && c.gain() == 1.0) full_at = t;
+    }
+    CHECK(full_at == Approx(0.5).margin(tick + 1e-9));
+  }
+}
+
+TEST_CASE("input conditioner: a sender restart (new session) holds the old sample while the gain fades out", "[daemon][core]") {
+  InputConditioner c(0.1, 0.2, 1e-3);
+  ReceivedSample s;
+  s.session_id = 1;
+  s.state.a_IVo_V.x() = 2.0;
+  double t = 0.0;
+  for (int i = 0; i < 500; ++i, t += 1e-3) {
+    s.receive_time = t;
+    c.receive(s);
+    c.tick(t);
+  }
+  REQUIRE(c.gain() == 1.0);
+  ReceivedSample r = s;
+  r.session_id = 2;
+  r.state.a_IVo_V.x() = -5.0;
+  bool new_before_zero = false, reached_zero = false;
+  for (int i = 0; i < 1000; ++i, t += 1e-3) {
+    r.receive_time = t;
+    c.receive(r);
+    c.tick(t);
+    reached_zero |= c.gain() == 0.0;
+    if (c.sample().session_id == 2 && !reached_zero) new_before_zero = true;
+  }
+  CHECK_FALSE(new_before_zero);
+  CHECK(c.sample().session_id == 2);
+  CHECK(c.gain() == 1.0);
+}
+
 TEST_CASE("motion core: deterministic to the bit for the same states, gains and samples", "[daemon][core]") {
   Setup s;
   MotionCore a(s.ec, s.dp), b(s.ec, s.dp);

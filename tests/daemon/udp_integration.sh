@@ -40,8 +40,19 @@ config1=$(daemon_config 2000)
 config2=$(daemon_config 30)
 
 amax=$(awk -F'= ' '/^leg_acceleration_max_mps2/{print $2+0}' "$src/config/platforms/default.toml")
+park=$(awk -F'= ' '/^park_length_m/{print $2+0}' "$src/config/motioncue.toml")
 lcm-logger --lcm-url="$url" -f "$work/traffic.lcm" >/dev/null 2>&1 &
 logger=$!
+# The motion base: its legs follow the commands, it publishes their lengths (the daemon,
+# startup "feedback", commands nothing before it has them) and checks every step.
+mkfifo "$work/base_in"
+"$python" "$src/tests/daemon/base_simulator.py" --port "$port" --types "$build/generated/python" --start-length "$park" \
+  --velocity-max "$(awk -F'= ' '/^leg_velocity_max_mps/{print $2+0}' "$src/config/platforms/default.toml")" \
+  --length-min "$(awk -F'= ' '/^leg_length_min_m/{print $2+0}' "$src/config/platforms/default.toml")" \
+  --length-max "$(awk -F'= ' '/^leg_length_max_m/{print $2+0}' "$src/config/platforms/default.toml")" \
+  <"$work/base_in" >"$work/base.out" &
+base=$!
+exec 3>"$work/base_in"
 "$build/bin/motioncued" --config "$config1" --lcm-url "$url" >"$work/daemon.log" 2>&1 &
 daemon=$!
 sleep 0.5
@@ -88,6 +99,11 @@ cat "$work/daemon2.log"
 [[ $client2 -eq 0 ]] || { echo "run 2: the client's checks failed"; exit 1; }
 [[ $daemon2_rc -eq 0 ]] || { echo "run 2: motioncued exited with $daemon2_rc (expected 0)"; exit 1; }
 grep -q "FAULT latched: deadline_misses" "$work/daemon2.log" || { echo "run 2: no deadline-miss fault"; exit 1; }
+exec 3>&-
+wait "$base"
+echo "--- the base simulator (both runs): $(tail -1 "$work/base.out")"
+"$python" -c 'import json,sys; s=json.loads(open(sys.argv[1]).read().splitlines()[-1]); sys.exit(0 if s["commands"] > 2000 and not s["steps_over_limit"] and not s["out_of_range"] else 1)' "$work/base.out" \
+  || { echo "the base saw a step over v_max*dt or a length out of range"; exit 1; }
 
 echo "--- replaying the log of run 1"
 "$build/bin/motioncue" replay --lcm-log "$work/traffic.lcm" --out "$work/replay" --no-figures --quiet | tee "$work/replay.txt"

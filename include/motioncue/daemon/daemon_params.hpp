@@ -52,8 +52,9 @@ struct DaemonParams {
   // Access control (docs/daemon.md, Security). udpm:// only, except the two allow-lists
   // and authentication, which apply to every transport.
   std::string interface = "lo";      ///< the interface datagrams must arrive on (and the group is joined on)
-  /// IPv4 senders allowed, "a.b.c.d" or "a.b.c.d/n" (empty: any sender on the interface).
-  std::vector<std::string> allowed_senders = {"127.0.0.0/8"};
+  /// IPv4 senders allowed: "local" (127.0.0.0/8 and this host's own addresses), "a.b.c.d"
+  /// or "a.b.c.d/n" (empty: any sender on the interface).
+  std::vector<std::string> allowed_senders = {"local"};
   /// source_ids the daemon cues (empty: any).
   std::vector<std::int64_t> allowed_source_ids;
   std::string auth_key_file;         ///< shared HMAC-SHA256 key (empty: no authentication)
