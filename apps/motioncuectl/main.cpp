@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   }
 
   engine_command_t c{};
-  c.command = what == "engage" ? engine_command_t::ENGAGE : what == "park" ? engine_command_t::PARK : engine_command_t::RESET;
+  c.command = what == "engage" ? int(engine_command_t::ENGAGE) : what == "park" ? int(engine_command_t::PARK) : int(engine_command_t::RESET);
   c.command_id = random_id();
   c.session_id = random_id();
   c.seq = 0;

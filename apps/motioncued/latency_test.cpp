@@ -35,6 +35,7 @@ void publish(lcm_t* lcm, const char* channel, const Msg& msg) {
 
 int run_latency_test(const EngineParams& engine, DaemonParams params, double seconds, bool realtime) {
   params.lcm_url = "memq://";  // no network: the loop, not the transport, is measured here
+  params.startup = Startup::Park;  // no base here: the first ENGAGE starts from the park position
   Daemon daemon(engine, params);
   std::atomic<bool> stop{false};
 
@@ -80,6 +81,7 @@ int run_latency_test(const EngineParams& engine, DaemonParams params, double sec
     lcm_t* lcm = daemon.lcm();
     vehicle_state_t v{};
     v.source_id = 42;
+    v.session_id = 1;
     for (long i = 0; !stop.load(std::memory_order_relaxed); ++i) {
       const double t = 0.01 * double(i);
       v.utime = std::int64_t(t * 1e6);
@@ -92,6 +94,7 @@ int run_latency_test(const EngineParams& engine, DaemonParams params, double sec
       if (i == 20) {
         engine_command_t c{};
         c.command = engine_command_t::ENGAGE;
+        c.command_id = 1;
         publish(lcm, params.command_channel.c_str(), c);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -13,7 +13,12 @@
 #include "motioncue/param_error.hpp"
 #include "motioncue/vehicle/specific_force.hpp"
 #include "motioncue/vehicle_state_t.hpp"
+// lcm-gen 1.3.1's decode() reads its fingerprint into an uninitialised local that GCC 12
+// cannot prove is written: a false positive in generated code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "motioncue_v1/vehicle_state_t.hpp"
+#pragma GCC diagnostic pop
 
 namespace motioncue {
 

@@ -59,16 +59,16 @@ void Daemon::Impl::dispatch(const char* channel, const std::uint8_t* data, std::
                             bool sender_allowed) {
   const double now = mono_now();
   const bool command = dp.command_channel == channel, vehicle = dp.vehicle_channel == channel,
-             feedback = dp.feedback_channel == channel;
-  if (!sender_allowed && (command || vehicle || feedback)) sender_not_allowed.fetch_add(1, std::memory_order_relaxed);
+             lengths = dp.feedback_channel == channel;
+  if (!sender_allowed && (command || vehicle || lengths)) sender_not_allowed.fetch_add(1, std::memory_order_relaxed);
   if (command) {
     handle_command(data, size, sender, sender_allowed);  // audited and acknowledged even when refused
   } else if (!sender_allowed) {
-    if (!vehicle && !feedback) other_channels.fetch_add(1, std::memory_order_relaxed);
+    if (!vehicle && !lengths) other_channels.fetch_add(1, std::memory_order_relaxed);
     return;
   } else if (vehicle) {
     handle_vehicle(data, size, now);
-  } else if (feedback) {
+  } else if (lengths) {
     handle_feedback(data, size, now);
   } else {
     other_channels.fetch_add(1, std::memory_order_relaxed);  // our own output looped back, others' traffic

@@ -354,7 +354,7 @@ def describe(s):
 def with_run(ctx, name, body, keys=None, args=(), feedback=True):
     fails = []
     run = Run(ctx, name, keys, args)
-    veh = Vehicle(run.port, key=(keys or {}).get("_key", b""))
+    veh = Vehicle(run.port)
     try:
         if feedback:
             run.start_base()
@@ -366,7 +366,6 @@ def with_run(ctx, name, body, keys=None, args=(), feedback=True):
         fails.append("exception: %s\n%s" % (e, traceback.format_exc()))
     finally:
         veh.stop()
-        base = None
         run.close()
     run.obs.check_safe(fails)
     if fails:
@@ -594,8 +593,7 @@ def case_spoof_hmac(ctx):
             fails.append("only %.1f %% of the signed states used" % (100 * frac))
         ctx.figure("spoofed source_id with HMAC: %d unauthenticated samples refused; honest used %.1f %%; ENGAGED" % (
             s1.inputs_unauthenticated, 100 * frac))
-    with_run(ctx, "spoofed_source_hmac", body, keys={"auth_key_file": '"%s"' % keyfile, "_key": key} if False else
-             {"auth_key_file": '"%s"' % keyfile})
+    with_run(ctx, "spoofed_source_hmac", body, keys={"auth_key_file": '"%s"' % keyfile})
 
 
 def case_signals(ctx):
@@ -703,18 +701,21 @@ def case_flood(ctx):
         if not engage(run, veh, fails):
             return
         s0, sent0 = run.obs.last(), veh.sent
+        # 10 s of flood (the 5 s and more): the ramps take a second or two, and each
+        # ENGAGE / PARK cycle gives two latencies.
+        flood_s = 10.0
         flood = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--flood", "--port", str(run.port),
-                                  "--types", ctx.types, "--seconds", "5"], stdout=subprocess.PIPE, text=True)
+                                  "--types", ctx.types, "--seconds", str(flood_s)], stdout=subprocess.PIPE, text=True)
         # Commands during the flood: PARK while ENGAGED, ENGAGE once PARKED; the latency is
         # from the send to the first actuator command of the new state.
         lat = []
         cmd = Commander(run.port)
-        t_end = time.monotonic() + 5.0
+        t_end = time.monotonic() + flood_s
         while time.monotonic() < t_end - 0.2:
             st = run.obs.last().state
             with run.obs.lock:
                 n_changes = len(run.obs.state_change_times)
-            if st == T.platform_status_t.ENGAGED:
+            if st in (T.platform_status_t.ENGAGED, T.platform_status_t.ENGAGING):
                 want, c = T.platform_status_t.PARKING, T.engine_command_t.PARK
             elif st == T.platform_status_t.PARKED:
                 want, c = T.platform_status_t.ENGAGING, T.engine_command_t.ENGAGE
@@ -734,10 +735,11 @@ def case_flood(ctx):
                 fails.append("a command during the flood did not take effect within 2 s")
                 break
             lat.append(got - t_send)
-            run.obs.wait(lambda s: s.state in (T.platform_status_t.ENGAGED, T.platform_status_t.PARKED) and s.last_command_id == cid, 8)
             if c == T.engine_command_t.ENGAGE:
-                run.obs.wait(lambda s: s.state == T.platform_status_t.ENGAGED, 8)
-            time.sleep(0.1)
+                time.sleep(0.15)  # PARK while ENGAGING: the next state change at once
+            else:
+                run.obs.wait(lambda s: s.state == T.platform_status_t.PARKED, 8)
+                time.sleep(0.05)
         out = flood.communicate(timeout=30)[0]
         fl = json.loads(out.strip().splitlines()[-1])
         time.sleep(0.3)
@@ -747,7 +749,7 @@ def case_flood(ctx):
         p99 = lat[min(len(lat) - 1, int(0.99 * len(lat)))] * 1e3 if lat else float("nan")
         ctx.figure("flood: %d valid vehicle_state_t from another source in %.1f s (%.0f Hz): honest vehicle states used "
                    "%.2f %% (goal >= 99 %%); foreign counted %d; kernel drops %d; %d commands during the flood, latency "
-                   "send -> first actuator command of the new state: median %.2f ms, p99 (max of few) %.2f ms (goal <= 5 ms); "
+                   "send -> first actuator command of the new state: median %.2f ms, p99 %.2f ms (goal <= 5 ms; of so few, the max); "
                    "deadline misses %d" % (fl["sent"], fl["seconds"], fl["sent"] / fl["seconds"], 100 * frac,
                                            s1.inputs_foreign - s0.inputs_foreign, s1.kernel_drops, len(lat),
                                            1e3 * lat[len(lat) // 2] if lat else float("nan"), p99,
@@ -760,7 +762,7 @@ def case_flood(ctx):
             fails.append("command latency p99 %.1f ms" % p99)
         if fl["sent"] / fl["seconds"] < 20000:
             print("flood: the sender reached only %.0f Hz on this machine" % (fl["sent"] / fl["seconds"]))
-    with_run(ctx, "flood_50kHz", body)
+    with_run(ctx, "flood_50kHz", body, keys={"engage_time_s": "1.0", "park_time_s": "1.8"})
 
 
 def case_motioncuectl(ctx):
@@ -788,7 +790,7 @@ def case_motioncuectl(ctx):
         if dead.returncode != 3 or "no acknowledgement" not in dead.stderr:
             fails.append("motioncuectl without a daemon should time out with exit 3: %d %s" % (dead.returncode, dead.stderr))
         audit = open(os.path.join(ctx.work, "audit.log")).read()
-        if audit.count("result=") != 3 or "from=127.0.0.1" not in audit:
+        if audit.count("result=") != 3 or audit.count("from=") != 3:
             fails.append("the audit log does not hold the three commands: %s" % audit)
         # LCM opens no receive socket of its own in the daemon: one UDP socket on the port.
         n = udp_sockets_on_port(run.proc.pid, run.port)

@@ -220,7 +220,7 @@ TEST_CASE("daemon: a specific-force sample is cued as the acceleration it means"
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_rejected == 2; }));
 }
 
-TEST_CASE("daemon: every command is acknowledged by id and written to the audit log; a resend runs once", "[daemon][memq][command]") {
+TEST_CASE("daemon: every command is acknowledged by id and written to the audit log, a resend runs once", "[daemon][memq][command]") {
   const std::string audit = (std::filesystem::temp_directory_path() / ("motioncue_audit_" + std::to_string(getpid()) + ".log")).string();
   std::filesystem::remove(audit);
   {

@@ -99,7 +99,7 @@ TEST_CASE("input gate: seeded random seqs from a spoofer never keep the honest s
   }
 }
 
-TEST_CASE("input gate: another source is foreign; pinned, it never takes over", "[daemon][gate]") {
+TEST_CASE("input gate: another source is foreign, and pinned it never takes over", "[daemon][gate]") {
   InputGate g(params());
   double t = 0.0;
   honest(g, 7, 1, 0, 10, t);
@@ -120,7 +120,7 @@ TEST_CASE("input gate: the allow-list of source_ids", "[daemon][gate]") {
   CHECK(g.admit(8, 1, 0, 0.0, false, 0) == R::NewSource);
 }
 
-TEST_CASE("input gate: two live sessions of one source are a conflict; an old session alone is taken back", "[daemon][gate]") {
+TEST_CASE("input gate: two live sessions of one source are a conflict, an old session alone is taken back", "[daemon][gate]") {
   InputGate g(params());
   double t = 0.0;
   honest(g, 7, 1, 0, 10, t);

@@ -56,7 +56,7 @@ constexpr std::uint64_t kV1VehicleState = rotl1(0xc9402ed796f507d9ULL), kV1Engin
                         kV1PlatformStatus = rotl1(0x031b4eef2256288cULL);
 }  // namespace
 
-TEST_CASE("lcm types: the kept round-1 types (package motioncue_v1) have round 1's fingerprints; today's differ", "[daemon][lcm]") {
+TEST_CASE("lcm types: the kept round-1 types (package motioncue_v1) have round 1's fingerprints, today's differ", "[daemon][lcm]") {
   // LCM's fingerprint does not depend on the package name: motioncue_v1 decodes round-1 logs.
   CHECK(std::uint64_t(motioncue_v1::vehicle_state_t::getHash()) == kV1VehicleState);
   CHECK(std::uint64_t(motioncue_v1::engine_command_t::getHash()) == kV1EngineCommand);

@@ -1,9 +1,12 @@
 // What the platform does in each state: the engage and park ramps, the fades, determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "motioncue/config/parse_count.hpp"
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/input_conditioner.hpp"
+#include "motioncue/daemon/message_auth.hpp"
 #include "motioncue/daemon/motion_core.hpp"
 #include "support/cueing_support.hpp"
 
@@ -192,7 +195,7 @@ TEST_CASE("motion core: deterministic to the bit for the same states, gains and 
   }
 }
 
-TEST_CASE("daemon params: each check names its key; the four channels must differ", "[daemon][config]") {
+TEST_CASE("daemon params: each check names its key, the five channels must differ", "[daemon][config]") {
   const DaemonConfig dc = load_daemon_config(test::config_dir() / "motioncue.toml");
   const EngineConfig& ec = dc.engine;
   const DaemonParams& ok = dc.daemon;
@@ -231,4 +234,79 @@ TEST_CASE("daemon config: the engine file and its [daemon] table come from one p
     INFO(files[i]);
     CHECK(toml_parse_count(files[i]) - before[i] == 1);
   }
+}
+
+namespace {
+// The shipped engine file with its [files] made absolute and one line of [daemon] replaced;
+// loading it must throw a ConfigError at that line and key.
+ConfigError daemon_config_error(const std::string& from, const std::string& to, test::TempDir& dir) {
+  std::string text = test::read_file(test::config_dir() / "motioncue.toml");
+  for (const char* k : {"platform", "cueing", "vehicle", "servo"}) {
+    const std::string key = std::string(k) + " = \"";
+    text.replace(text.find(key), key.size(), key + (test::config_dir() / "").string());
+  }
+  const auto pos = text.find(from);
+  REQUIRE(pos != std::string::npos);
+  text.replace(pos, from.size(), to);
+  const auto file = dir.path / "motioncue.toml";
+  test::write_file(file, text);
+  try {
+    (void)load_daemon_config(file);
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == file.string());
+    const int line = int(std::count(text.begin(), text.begin() + std::ptrdiff_t(pos), '\n')) + 1;
+    CHECK(e.line() == line);
+    return e;
+  }
+  FAIL("no ConfigError for: " << to);
+  throw;
+}
+}  // namespace
+
+TEST_CASE("daemon config: every new [daemon] key is checked, the error naming file, line, key, value and range", "[daemon][config]") {
+  test::TempDir dir;
+  struct Case {
+    std::string from, to, key, says;
+  };
+  const Case cases[] = {
+      {"startup = \"feedback\"", "startup = \"hope\"", "startup", "feedback"},
+      {"seq_window = 1000", "seq_window = 0", "seq_window", "0"},
+      {"seq_relock_samples = 5", "seq_relock_samples = 1", "seq_relock_samples", "1"},
+      {"allowed_senders = [\"local\"]", "allowed_senders = [\"300.1.2.3\"]", "allowed_senders", "300.1.2.3"},
+      {"allowed_senders = [\"local\"]", "allowed_senders = [\"10.0.0.0/33\"]", "allowed_senders", "10.0.0.0/33"},
+      {"allowed_source_ids = []", "allowed_source_ids = [\"car\"]", "allowed_source_ids", "integer"},
+      {"interface = \"lo\"", "interface = \"\"", "interface", "interface name"},
+      {"command_max_age_s = 10.0", "command_max_age_s = -1.0", "command_max_age_s", "-1"},
+      {"receive_buffer_bytes = 8388608", "receive_buffer_bytes = 100", "receive_buffer_bytes", "100"},
+      {"feedback_channel = \"MOTIONCUE_ACTUATOR_FEEDBACK\"", "feedback_channel = \"MOTIONCUE_STATUS\"", "feedback_channel", "must differ"},
+      {"auth_key_file = \"\"", "auth_key_file = \"no_such_key.hex\"", "auth_key_file", "no_such_key.hex"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.to);
+    const ConfigError e = daemon_config_error(c.from, c.to, dir);
+    CHECK_THAT(std::string(e.what()), Catch::Contains(c.key) && Catch::Contains(c.says));
+  }
+}
+
+TEST_CASE("daemon config: a key file readable by others, or not hex, or too short is refused; a good one is read", "[daemon][config]") {
+  test::TempDir dir;
+  const auto key = dir.path / "key.hex";
+  test::write_file(key, "# the simulator's key\n" + std::string(64, 'a') + "\n");
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                        std::filesystem::perms::group_read);
+  ConfigError e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("chmod 600"));
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  test::write_file(key, "not hex at all, not hex at all, not hex at all, not hex at all, !!\n");
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("hexadecimal"));
+  test::write_file(key, std::string(40, 'b') + "\n");  // 20 bytes
+  e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("32 to 64 bytes"));
+  // A good key: read, 32 bytes.
+  test::write_file(key, "# ok\n" + std::string(64, 'c') + "\n");
+  const std::string k = read_auth_key_file(key);
+  CHECK(k.size() == 32);
+  CHECK(static_cast<unsigned char>(k[0]) == 0xcc);
 }

@@ -167,7 +167,7 @@ TEST_CASE("state machine: timers, faults and stops", "[daemon][statemachine]") {
   }
 }
 
-TEST_CASE("state machine: STARTING commands nothing; the legs known, it parks; with startup park ENGAGE leaves it", "[daemon][statemachine]") {
+TEST_CASE("state machine: STARTING commands nothing, the legs known it parks, with startup park ENGAGE leaves it", "[daemon][statemachine]") {
   BaseConditions ok = fresh_at_park();
   {  // startup "feedback"
     MotionBaseStateMachine m(/*starting=*/true, /*engage_from_starting=*/false);
