@@ -668,14 +668,15 @@ def flood_main(argv):
     p.add_argument("--types", required=True)
     p.add_argument("--rate", type=float, default=50000.0)
     p.add_argument("--seconds", type=float, default=5.0)
+    p.add_argument("--channel", default=CH_VEH)
     a = p.parse_args(argv)
     sys.path.insert(0, a.types)
     from motioncue import vehicle_state_t
     v = vehicle_state_t()
     v.session_id, v.source_id, v.speed_mps = 77, 31337, 20.0
     v.accel_mps2 = [3.0, 3.0, 0.0]
-    buf = bytearray(lc02(CH_VEH, v.encode()))
-    seq_at = 8 + len(CH_VEH) + 1 + 8 + 16
+    buf = bytearray(lc02(a.channel, v.encode()))
+    seq_at = 8 + len(a.channel) + 1 + 8 + 16
     s = tx_socket()
     dest = (GROUP, a.port)
     t0 = time.monotonic()
@@ -765,6 +766,37 @@ def case_flood(ctx):
     with_run(ctx, "flood_50kHz", body, keys={"engage_time_s": "1.0", "park_time_s": "1.8"})
 
 
+def case_flood_other_channel(ctx):
+    def body(run, veh, fails):
+        if not run.obs.wait(lambda s: s.state == T.platform_status_t.PARKED and s.inputs_accepted > 10, 15):
+            fails.append("never PARKED")
+            return
+        s0 = run.obs.last()
+        flood = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--flood", "--port", str(run.port),
+                                  "--types", ctx.types, "--seconds", "5", "--channel", "SOMEONE_ELSES_CHANNEL"],
+                                 stdout=subprocess.PIPE, text=True)
+        time.sleep(0.3)
+        cmd = Commander(run.port)
+        n = 0
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 4.0:  # 100 commands/s, each refused in PARKED, each must arrive
+            cmd.send(T.engine_command_t.PARK)
+            n += 1
+            time.sleep(max(0.0, t0 + n / 100.0 - time.monotonic()))
+        fl = json.loads(flood.communicate(timeout=30)[0].strip().splitlines()[-1])
+        time.sleep(0.3)
+        s1 = run.obs.last()
+        got = s1.commands_received - s0.commands_received
+        handled = s1.commands_rejected - s0.commands_rejected
+        ctx.figure("flood of another channel: %d datagrams in %.1f s (%.0f Hz); commands sent %d, received %d, "
+                   "acknowledged %d, dropped %d; other-channel datagrams counted %d" % (
+                       fl["sent"], fl["seconds"], fl["sent"] / fl["seconds"], n, got, handled,
+                       s1.commands_dropped - s0.commands_dropped, s1.other_channels - s0.other_channels))
+        if got != n or handled != n:
+            fails.append("commands lost under the flood: sent %d, received %d, handled %d" % (n, got, handled))
+    with_run(ctx, "flood_other_channel", body)
+
+
 def case_motioncuectl(ctx):
     def body(run, veh, fails):
         ctl = [os.path.join(ctx.build, "bin/motioncuectl"), "--config", run.config, "--lcm-url", run.url]
@@ -822,7 +854,8 @@ CASES = {
     "bad_seq": case_bad_seq, "sender_restart": case_restart, "takeover_attempt": case_takeover,
     "oversized_fragments": case_fragments, "unicast_and_spoofed_sender": case_unicast_and_spoofed_sender,
     "spoofed_source_no_hmac": case_spoof_no_hmac, "spoofed_source_hmac": case_spoof_hmac, "signals": case_signals,
-    "sigkill_restart": case_sigkill_restart, "flood_50kHz": case_flood, "motioncuectl_and_audit": case_motioncuectl,
+    "sigkill_restart": case_sigkill_restart, "flood_50kHz": case_flood, "flood_other_channel": case_flood_other_channel,
+    "motioncuectl_and_audit": case_motioncuectl,
 }
 
 
