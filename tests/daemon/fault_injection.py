@@ -751,10 +751,10 @@ def case_flood(ctx):
         ctx.figure("flood: %d valid vehicle_state_t from another source in %.1f s (%.0f Hz): honest vehicle states used "
                    "%.2f %% (goal >= 99 %%); foreign counted %d; kernel drops %d; %d commands during the flood, latency "
                    "send -> first actuator command of the new state: median %.2f ms, p99 %.2f ms (goal <= 5 ms; of so few, the max); "
-                   "deadline misses %d" % (fl["sent"], fl["seconds"], fl["sent"] / fl["seconds"], 100 * frac,
+                   "deadline misses %d, loop wake-up p99 %.0f us" % (fl["sent"], fl["seconds"], fl["sent"] / fl["seconds"], 100 * frac,
                                            s1.inputs_foreign - s0.inputs_foreign, s1.kernel_drops, len(lat),
                                            1e3 * lat[len(lat) // 2] if lat else float("nan"), p99,
-                                           s1.deadline_misses - s0.deadline_misses))
+                                           s1.deadline_misses - s0.deadline_misses, s1.wake_latency_p99_us))
         if frac < 0.99:
             fails.append("only %.2f %% of the honest states used under the flood" % (100 * frac))
         if not lat:
