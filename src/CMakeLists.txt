@@ -113,8 +113,8 @@ if(MOTIONCUE_BUILD_DAEMON)
   if(NOT _git_rc EQUAL 0 OR _git_describe STREQUAL "")
     set(_git_describe "unknown")
   endif()
-  set_source_files_properties(daemon/daemon.cpp daemon/realtime_thread.cpp PROPERTIES COMPILE_DEFINITIONS
-    "MOTIONCUE_VERSION=\"${PROJECT_VERSION}\";MOTIONCUE_GIT_DESCRIBE=\"${_git_describe}\"")
+  target_compile_definitions(motioncue_daemon PRIVATE MOTIONCUE_VERSION="${PROJECT_VERSION}"
+                             MOTIONCUE_GIT_DESCRIBE="${_git_describe}")
 
   # Other programs generate their own bindings from the installed .lcm files.
   install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/lcm)

@@ -242,6 +242,14 @@ TEST_CASE("daemon: every command is acknowledged by id and written to the audit 
     REQUIRE(h.wait_status([](const St& s) { return s.commands_repeated == 1; }));
     REQUIRE(h.wait_state(BaseState::Engaged, 5.0));
     CHECK(h.last_status().commands_received == 4);
+    // The status names the software: "<CMake version> <git describe>", NUL-padded ASCII.
+    const St st = h.last_status();
+    std::string version;
+    for (std::int8_t ch : st.software_version)
+      if (ch) version += char(ch);
+    CHECK(version == std::string(Daemon::version()).substr(0, sizeof st.software_version - 1));
+    CHECK(version.find(' ') != std::string::npos);
+    CHECK(st.software_version[sizeof st.software_version - 1] == 0);
   }
   const std::string log = read_file(audit);
   INFO(log);
