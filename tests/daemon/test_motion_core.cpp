@@ -310,3 +310,29 @@ TEST_CASE("daemon config: a key file readable by others, or not hex, or too shor
   CHECK(k.size() == 32);
   CHECK(static_cast<unsigned char>(k[0]) == 0xcc);
 }
+
+TEST_CASE("motion core: the sender's clock stepping back does not freeze the derived angular acceleration", "[daemon][core]") {
+  Setup s;
+  MotionCore core(s.ec, s.dp);
+  VehicleState none;
+  while (!core.ramp_done() || core.at_park()) core.step(BaseState::Engaging, 0.0, none, false);
+  // Samples at 100 Hz, the yaw rate rising at 2 rad/s² (no angular acceleration sent).
+  VehicleState v;
+  v.has_angular_acceleration = false;
+  double t = 500.0;
+  for (int i = 0; i < 100; ++i) {
+    v.time = t + 0.01 * i;
+    v.w_IV_V.z() = 0.02 * i;
+    for (int k = 0; k < 10; ++k) core.step(BaseState::Engaged, 1.0, v, true);
+  }
+  CHECK(core.engine().output().vehicle.dw_IV_V.z() == Approx(2.0).epsilon(1e-6));
+  // The sender restarts its clock at 0; the rate is held constant from now on: the angular
+  // acceleration is 0 and the engine must be told so (it used to keep 2 rad/s² for good).
+  const double w = v.w_IV_V.z();
+  for (int i = 0; i < 20; ++i) {
+    v.time = 0.01 * i;
+    v.w_IV_V.z() = w;
+    for (int k = 0; k < 10; ++k) core.step(BaseState::Engaged, 1.0, v, true);
+  }
+  CHECK(core.engine().output().vehicle.dw_IV_V.z() == Approx(0.0).margin(1e-9));
+}
