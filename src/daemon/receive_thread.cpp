@@ -135,6 +135,10 @@ void Daemon::Impl::handle_vehicle(const std::uint8_t* data, std::size_t size, do
     case GateResult::Restart:
       session_restarts.fetch_add(1, std::memory_order_relaxed);
       rx_log(LogKind::SessionRestart, 0, 0, m.source_id, m.session_id);
+      if (gate.conflict()) {  // sessions taking turns: two senders
+        conflicts.fetch_add(1, std::memory_order_relaxed);
+        rx_log(LogKind::SessionConflict, 0, 0, m.source_id, m.session_id);
+      }
       break;
     case GateResult::Relocked:
       relocks.fetch_add(1, std::memory_order_relaxed);

@@ -168,3 +168,23 @@ TEST_CASE("lcm datagram: short messages parsed, fragments and garbage classified
     if (x.kind == DatagramKind::Short) REQUIRE(x.payload + x.payload_size == r.data() + r.size());
   }
 }
+
+TEST_CASE("input gate: two sessions taking turns slowly (each a restart) are a conflict too", "[daemon][gate]") {
+  InputGate g(params());
+  double t = 0.0;
+  honest(g, 7, 1, 0, 10, t);
+  // Far enough apart that each is a restart rather than a stale sample (a loaded host).
+  int restarts = 0;
+  for (int i = 0; i < 4; ++i) {
+    t += 0.1;
+    restarts += g.admit(7, i % 2 ? 1 : 666, 100 + i, t, false, 0) == R::Restart;
+  }
+  CHECK(restarts == 4);
+  CHECK(g.conflict());
+  // One honest restart is not.
+  InputGate h(params());
+  double u = 0.0;
+  honest(h, 7, 1, 0, 10, u);
+  CHECK(h.admit(7, 2, 0, u + 0.01, false, 0) == R::Restart);
+  CHECK_FALSE(h.conflict());
+}

@@ -9,8 +9,9 @@
 ///  - an optional allow-list of source_ids (`SourceNotAllowed`);
 ///  - sessions: a new session_id of the current source is a sender restart (`Restart`:
 ///    accepted, the loop fades out and in). After a restart, samples of the replaced session
-///    are `StaleSession` while the new one is alive; three of them within a second are a
-///    session conflict (two senders claim one source_id: `conflict()`);
+///    are `StaleSession` while the new one is alive; three of them within a second, or three
+///    restarts within a second (two senders taking turns), are a session conflict (two
+///    senders claim one source_id: `conflict()`);
 ///  - within a session, seq must increase by at most `window`; anything else is `OutOfOrder`.
 ///    A run of `relock` consecutive samples (each seq the previous + 1) re-locks the
 ///    sequence (`Relocked`, accepted) once the locked one has gone quiet for `idle` (s): a
@@ -56,7 +57,7 @@ class InputGate {
       have_ = true;
       source_ = source;
       have_prev_session_ = false;
-      stale_count_ = 0;
+      stale_count_ = restart_count_ = 0;
       return start_session(session, seq, now, GateResult::NewSource);
     }
     if (source != source_) return GateResult::Foreign;
@@ -73,6 +74,11 @@ class InputGate {
       prev_session_ = session_;
       have_prev_session_ = true;
       stale_count_ = 0;
+      if (now - restart_window_start_ > 1.0) {
+        restart_window_start_ = now;
+        restart_count_ = 0;
+      }
+      ++restart_count_;
       return start_session(session, seq, now, GateResult::Restart);
     }
     // Within the session: seq after the last accepted one, at most `window` ahead. seq > last
@@ -95,8 +101,9 @@ class InputGate {
     return GateResult::OutOfOrder;
   }
 
-  /// Three samples of a replaced session within a second after a restart.
-  bool conflict() const noexcept { return stale_count_ >= 3; }
+  /// Three samples of a replaced session within a second after a restart, or three
+  /// restarts within a second.
+  bool conflict() const noexcept { return stale_count_ >= 3 || restart_count_ >= 3; }
   bool have_source() const noexcept { return have_; }
   std::int64_t source() const noexcept { return source_; }
   std::int64_t session() const noexcept { return session_; }
@@ -113,8 +120,8 @@ class InputGate {
   InputGateParams p_;
   bool have_ = false, have_prev_session_ = false;
   std::int64_t source_ = 0, session_ = 0, prev_session_ = 0, last_seq_ = 0, run_last_ = 0;
-  int run_ = 0, stale_count_ = 0;
-  double last_accept_ = 0.0, stale_window_start_ = -1e9;
+  int run_ = 0, stale_count_ = 0, restart_count_ = 0;
+  double last_accept_ = 0.0, stale_window_start_ = -1e9, restart_window_start_ = -1e9;
 };
 
 }  // namespace motioncue
