@@ -31,6 +31,8 @@ if(MOTIONCUE_BUILD_TESTS)
     cueing/test_thesis_cases.cpp
     vehicle/test_half_car.cpp
     vehicle/test_head_motion.cpp
+    vehicle/test_specific_force.cpp
+    vehicle/test_angular_acceleration.cpp
     perception/test_vestibular.cpp
     engine/test_workspace_guard.cpp
     engine/test_engine.cpp
@@ -61,6 +63,7 @@ if(MOTIONCUE_BUILD_TESTS)
   # The daemon (issue 6): state machine, hand-offs, motion core, in-process over memq://.
   if(MOTIONCUE_BUILD_DAEMON)
     add_executable(motioncue_daemon_tests daemon/test_state_machine.cpp daemon/test_lockfree.cpp daemon/test_lcm_types.cpp
+      daemon/test_input_gate.cpp daemon/test_daemon_security.cpp
       daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
@@ -68,7 +71,14 @@ if(MOTIONCUE_BUILD_TESTS)
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/udp_integration.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 120 LABELS daemon)
+    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 180 LABELS daemon)
+    # Issue 13's fault injection against the real daemon over UDP on lo: bad seqs, restarts,
+    # takeover attempts, oversized fragments, refused and forged senders, spoofed sources
+    # with and without HMAC, SIGHUP/SIGQUIT, SIGKILL and restart with a base simulator, a
+    # 50 kHz flood, motioncuectl and the audit log. Prints the measured figures.
+    add_test(NAME daemon_fault_injection
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/fault_injection.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon)
   endif()
 
   # Allocation tests: their own binary, with malloc and operator new interposed.

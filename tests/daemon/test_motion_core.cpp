@@ -1,9 +1,12 @@
 // What the platform does in each state: the engage and park ramps, the fades, determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "motioncue/config/parse_count.hpp"
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/input_conditioner.hpp"
+#include "motioncue/daemon/message_auth.hpp"
 #include "motioncue/daemon/motion_core.hpp"
 #include "support/cueing_support.hpp"
 
@@ -129,6 +132,54 @@ TEST_CASE("input conditioner: fades out on silence, back in on resumption, holds
   CHECK(c.resets() == 1);
 }
 
+TEST_CASE("input conditioner: the fade runs on time, not on ticks (late ticks do not slow it)", "[daemon][core]") {
+  // The same fade with ticks 1 ms apart and with ticks 5 ms apart (missed deadlines): the
+  // gain reaches 1 after the same time, input_fade_time, in both.
+  for (const double tick : {1e-3, 5e-3}) {
+    INFO("tick " << tick);
+    InputConditioner c(0.1, 0.5, 1e-3);
+    ReceivedSample s;
+    s.seq = 1;
+    double t = 0.0, full_at = -1.0;
+    for (int i = 0; t < 2.0; ++i, t += tick) {
+      s.receive_time = t;
+      s.seq = i;
+      c.receive(s);
+      c.tick(t);
+      if (full_at < 0.0 && c.gain() == 1.0) full_at = t;
+    }
+    CHECK(full_at == Approx(0.5).margin(tick + 1e-9));
+  }
+}
+
+TEST_CASE("input conditioner: a sender restart (new session) holds the old sample while the gain fades out", "[daemon][core]") {
+  InputConditioner c(0.1, 0.2, 1e-3);
+  ReceivedSample s;
+  s.session_id = 1;
+  s.state.a_IVo_V.x() = 2.0;
+  double t = 0.0;
+  for (int i = 0; i < 500; ++i, t += 1e-3) {
+    s.receive_time = t;
+    c.receive(s);
+    c.tick(t);
+  }
+  REQUIRE(c.gain() == 1.0);
+  ReceivedSample r = s;
+  r.session_id = 2;
+  r.state.a_IVo_V.x() = -5.0;
+  bool new_before_zero = false, reached_zero = false;
+  for (int i = 0; i < 1000; ++i, t += 1e-3) {
+    r.receive_time = t;
+    c.receive(r);
+    c.tick(t);
+    reached_zero |= c.gain() == 0.0;
+    if (c.sample().session_id == 2 && !reached_zero) new_before_zero = true;
+  }
+  CHECK_FALSE(new_before_zero);
+  CHECK(c.sample().session_id == 2);
+  CHECK(c.gain() == 1.0);
+}
+
 TEST_CASE("motion core: deterministic to the bit for the same states, gains and samples", "[daemon][core]") {
   Setup s;
   MotionCore a(s.ec, s.dp), b(s.ec, s.dp);
@@ -144,7 +195,7 @@ TEST_CASE("motion core: deterministic to the bit for the same states, gains and 
   }
 }
 
-TEST_CASE("daemon params: each check names its key; the four channels must differ", "[daemon][config]") {
+TEST_CASE("daemon params: each check names its key, the five channels must differ", "[daemon][config]") {
   const DaemonConfig dc = load_daemon_config(test::config_dir() / "motioncue.toml");
   const EngineConfig& ec = dc.engine;
   const DaemonParams& ok = dc.daemon;
@@ -183,4 +234,105 @@ TEST_CASE("daemon config: the engine file and its [daemon] table come from one p
     INFO(files[i]);
     CHECK(toml_parse_count(files[i]) - before[i] == 1);
   }
+}
+
+namespace {
+// The shipped engine file with its [files] made absolute and one line of [daemon] replaced;
+// loading it must throw a ConfigError at that line and key.
+ConfigError daemon_config_error(const std::string& from, const std::string& to, test::TempDir& dir) {
+  std::string text = test::read_file(test::config_dir() / "motioncue.toml");
+  for (const char* k : {"platform", "cueing", "vehicle", "servo"}) {
+    const std::string key = std::string(k) + " = \"";
+    text.replace(text.find(key), key.size(), key + (test::config_dir() / "").string());
+  }
+  const auto pos = text.find(from);
+  REQUIRE(pos != std::string::npos);
+  text.replace(pos, from.size(), to);
+  const auto file = dir.path / "motioncue.toml";
+  test::write_file(file, text);
+  try {
+    (void)load_daemon_config(file);
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == file.string());
+    const int line = int(std::count(text.begin(), text.begin() + std::ptrdiff_t(pos), '\n')) + 1;
+    CHECK(e.line() == line);
+    return e;
+  }
+  FAIL("no ConfigError for: " << to);
+  throw;
+}
+}  // namespace
+
+TEST_CASE("daemon config: every new [daemon] key is checked, the error naming file, line, key, value and range", "[daemon][config]") {
+  test::TempDir dir;
+  struct Case {
+    std::string from, to, key, says;
+  };
+  const Case cases[] = {
+      {"startup = \"feedback\"", "startup = \"hope\"", "startup", "feedback"},
+      {"seq_window = 1000", "seq_window = 0", "seq_window", "0"},
+      {"seq_relock_samples = 5", "seq_relock_samples = 1", "seq_relock_samples", "1"},
+      {"allowed_senders = [\"local\"]", "allowed_senders = [\"300.1.2.3\"]", "allowed_senders", "300.1.2.3"},
+      {"allowed_senders = [\"local\"]", "allowed_senders = [\"10.0.0.0/33\"]", "allowed_senders", "10.0.0.0/33"},
+      {"allowed_source_ids = []", "allowed_source_ids = [\"car\"]", "allowed_source_ids", "integer"},
+      {"interface = \"lo\"", "interface = \"\"", "interface", "interface name"},
+      {"command_max_age_s = 10.0", "command_max_age_s = -1.0", "command_max_age_s", "-1"},
+      {"receive_buffer_bytes = 8388608", "receive_buffer_bytes = 100", "receive_buffer_bytes", "100"},
+      {"feedback_channel = \"MOTIONCUE_ACTUATOR_FEEDBACK\"", "feedback_channel = \"MOTIONCUE_STATUS\"", "feedback_channel", "must differ"},
+      {"auth_key_file = \"\"", "auth_key_file = \"no_such_key.hex\"", "auth_key_file", "no_such_key.hex"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.to);
+    const ConfigError e = daemon_config_error(c.from, c.to, dir);
+    CHECK_THAT(std::string(e.what()), Catch::Contains(c.key) && Catch::Contains(c.says));
+  }
+}
+
+TEST_CASE("daemon config: a key file readable by others, or not hex, or too short is refused; a good one is read", "[daemon][config]") {
+  test::TempDir dir;
+  const auto key = dir.path / "key.hex";
+  test::write_file(key, "# the simulator's key\n" + std::string(64, 'a') + "\n");
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                        std::filesystem::perms::group_read);
+  ConfigError e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("chmod 600"));
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  test::write_file(key, "not hex at all, not hex at all, not hex at all, not hex at all, !!\n");
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("hexadecimal"));
+  test::write_file(key, std::string(40, 'b') + "\n");  // 20 bytes
+  e = daemon_config_error("auth_key_file = \"\"", "auth_key_file = \"" + key.string() + "\"", dir);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("32 to 64 bytes"));
+  // A good key: read, 32 bytes.
+  test::write_file(key, "# ok\n" + std::string(64, 'c') + "\n");
+  const std::string k = read_auth_key_file(key);
+  CHECK(k.size() == 32);
+  CHECK(static_cast<unsigned char>(k[0]) == 0xcc);
+}
+
+TEST_CASE("motion core: the sender's clock stepping back does not freeze the derived angular acceleration", "[daemon][core]") {
+  Setup s;
+  MotionCore core(s.ec, s.dp);
+  VehicleState none;
+  while (!core.ramp_done() || core.at_park()) core.step(BaseState::Engaging, 0.0, none, false);
+  // Samples at 100 Hz, the yaw rate rising at 2 rad/s² (no angular acceleration sent).
+  VehicleState v;
+  v.has_angular_acceleration = false;
+  double t = 500.0;
+  for (int i = 0; i < 100; ++i) {
+    v.time = t + 0.01 * i;
+    v.w_IV_V.z() = 0.02 * i;
+    for (int k = 0; k < 10; ++k) core.step(BaseState::Engaged, 1.0, v, true);
+  }
+  CHECK(core.engine().output().vehicle.dw_IV_V.z() == Approx(2.0).epsilon(1e-6));
+  // The sender restarts its clock at 0; the rate is held constant from now on: the angular
+  // acceleration is 0 and the engine must be told so (it used to keep 2 rad/s² for good).
+  const double w = v.w_IV_V.z();
+  for (int i = 0; i < 20; ++i) {
+    v.time = 0.01 * i;
+    v.w_IV_V.z() = w;
+    for (int k = 0; k < 10; ++k) core.step(BaseState::Engaged, 1.0, v, true);
+  }
+  CHECK(core.engine().output().vehicle.dw_IV_V.z() == Approx(0.0).margin(1e-9));
 }
