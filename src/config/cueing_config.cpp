@@ -13,6 +13,31 @@ constexpr double kDeg = M_PI / 180.0;
 
 namespace io {
 
+// [reference] and [input_limits]: the simulator's reference, shared by both algorithms.
+void read_reference(const TomlFile& f, WashoutParams& p, bool* gravity_given, bool frame) {
+  {
+    auto s = frame ? f.section("reference", {"head_in_platform_m", "translational_frame", "gravity_mps2"})
+                   : f.section("reference", {"head_in_platform_m", "gravity_mps2"});
+    p.p_PoH_P = s.vec3("head_in_platform_m");
+    if (frame) {
+      const std::string fr =
+          s.optional_choice("translational_frame", {"simulator_attitude", "reid_nahon"}).value_or("simulator_attitude");
+      p.translational_frame = fr == "reid_nahon" ? TranslationalFrame::ReidNahon : TranslationalFrame::SimulatorAttitude;
+    }
+    const std::optional<double> g = s.optional_number("gravity_mps2", Range::closed(9.7, 9.9));
+    p.gravity = g.value_or(9.81);
+    if (gravity_given) *gravity_given = g.has_value();
+  }
+  {
+    auto s = f.section("input_limits", {"specific_force_mps2", "angular_rate_radps", "angular_acceleration_radps2"},
+                       /*required=*/false);
+    p.input_limits.specific_force = s.optional_number("specific_force_mps2", Range::positive()).value_or(30.0);
+    p.input_limits.angular_rate = s.optional_number("angular_rate_radps", Range::positive()).value_or(3.0);
+    p.input_limits.angular_acceleration =
+        s.optional_number("angular_acceleration_radps2", Range::positive()).value_or(30.0);
+  }
+}
+
 WashoutParams read_washout(const TomlFile& f, bool* gravity_given) {
   f.root({});
   f.allow_tables({"translational", "rotational", "tilt", "reference", "input_limits"});
@@ -59,26 +84,62 @@ WashoutParams read_washout(const TomlFile& f, bool* gravity_given) {
     c.rate_limit = s.number("rate_limit_degps", Range::positive()) * kDeg;
     c.max_angle = s.number("max_angle_deg", Range::positive()) * kDeg;
   }
-  {
-    auto s = f.section("reference", {"head_in_platform_m", "translational_frame", "gravity_mps2"});
-    p.p_PoH_P = s.vec3("head_in_platform_m");
-    const std::string frame =
-        s.optional_choice("translational_frame", {"simulator_attitude", "reid_nahon"}).value_or("simulator_attitude");
-    p.translational_frame =
-        frame == "reid_nahon" ? TranslationalFrame::ReidNahon : TranslationalFrame::SimulatorAttitude;
-    const std::optional<double> g = s.optional_number("gravity_mps2", Range::closed(9.7, 9.9));
-    p.gravity = g.value_or(9.81);
-    if (gravity_given) *gravity_given = g.has_value();
-  }
-  {
-    auto s = f.section("input_limits", {"specific_force_mps2", "angular_rate_radps", "angular_acceleration_radps2"},
-                       /*required=*/false);
-    p.input_limits.specific_force = s.optional_number("specific_force_mps2", Range::positive()).value_or(30.0);
-    p.input_limits.angular_rate = s.optional_number("angular_rate_radps", Range::positive()).value_or(3.0);
-    p.input_limits.angular_acceleration =
-        s.optional_number("angular_acceleration_radps2", Range::positive()).value_or(30.0);
-  }
+  read_reference(f, p, gravity_given, /*frame=*/true);
   if (auto e = WashoutParams::validate(p)) f.fail_field(*e);
+  return p;
+}
+
+MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_given, double dt) {
+  f.root({});
+  f.allow_tables({"mpc", "reference", "input_limits"});
+  MpcParams p;
+  {
+    auto s = f.section("mpc", {"step_ms", "blocks_steps", "prediction", "decay_time_s", "max_iterations", "weights",
+                               "limits"});
+    p.step = s.as("step").number("step_ms", Range::positive()) * 1e-3;
+    const std::vector<double> b = s.as("blocks").numbers("blocks_steps", 1, Range::closed(1.0, 1000.0));
+    p.blocks.clear();
+    for (double v : b) {
+      if (v != std::floor(v)) s.fail("blocks_steps", "has " + detail::fmt(v) + "; each block is a whole number of steps");
+      p.blocks.push_back(int(v));
+    }
+    const std::string pred = s.choice("prediction", {"hold", "decay", "preview"});
+    p.prediction = pred == "hold" ? MpcPrediction::Hold : pred == "decay" ? MpcPrediction::Decay : MpcPrediction::Preview;
+    p.decay_time = s.optional_number("decay_time_s", Range::positive()).value_or(p.decay_time);
+    p.max_iterations = s.optional_integer("max_iterations", 10, 100000).value_or(p.max_iterations);
+  }
+  {
+    auto s = f.section("mpc.weights", {"perception", "neutral_position", "neutral_velocity", "acceleration", "jerk",
+                                       "terminal_position", "terminal_velocity"});
+    const auto six = [&](const char* key, const char* field, std::array<double, 6>& out) {
+      const std::vector<double> v = s.as(field).numbers(key, 6, Range::non_negative());
+      if (v.size() != 6)
+        s.fail(key, "has " + std::to_string(v.size()) + " values; must have 6 (f_x, f_y, f_z, w_x, w_y, w_z)");
+      for (int k = 0; k < 6; ++k) out[std::size_t(k)] = v[std::size_t(k)];
+    };
+    six("perception", "perception_weight", p.perception_weight);
+    six("jerk", "jerk_weight", p.jerk_weight);
+    p.neutral_position_weight = s.as("neutral_position_weight").number("neutral_position", Range::non_negative());
+    p.neutral_velocity_weight = s.as("neutral_velocity_weight").number("neutral_velocity", Range::non_negative());
+    p.acceleration_weight = s.as("acceleration_weight").optional_number("acceleration", Range::non_negative()).value_or(0.0);
+    p.terminal_position_weight = s.as("terminal_position_weight").number("terminal_position", Range::non_negative());
+    p.terminal_velocity_weight = s.as("terminal_velocity_weight").number("terminal_velocity", Range::non_negative());
+  }
+  {
+    auto s = f.section("mpc.limits", {"stroke_margin_m", "leg_velocity_max_mps", "leg_acceleration_max_mps2",
+                                      "approach_rate_per_s", "stroke_use_max", "roll_rate_max_degps",
+                                      "pitch_rate_max_degps"});
+    p.stroke_margin = s.number("stroke_margin_m", Range::non_negative());
+    p.leg_velocity_max = s.number("leg_velocity_max_mps", Range::positive());
+    p.leg_acceleration_max = s.number("leg_acceleration_max_mps2", Range::positive());
+    p.approach_rate = s.as("approach_rate").number("approach_rate_per_s", Range::positive());
+    p.stroke_use_max = s.number("stroke_use_max", Range::positive());
+    p.roll_rate_max = s.as("roll_rate_max").number("roll_rate_max_degps", Range::positive()) * kDeg;
+    p.pitch_rate_max = s.as("pitch_rate_max").number("pitch_rate_max_degps", Range::positive()) * kDeg;
+  }
+  read_reference(f, reference, gravity_given, /*frame=*/false);
+  if (auto e = WashoutParams::validate(reference)) f.fail_field(*e);
+  if (auto e = MpcParams::validate(p, dt)) f.fail_field(*e);
   return p;
 }
 

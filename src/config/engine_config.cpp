@@ -15,7 +15,7 @@ namespace io {
 
 EngineConfig read_engine(const TomlFile& f) {
   f.root({});
-  f.allow_tables({"files", "engine", "guard", "twin", "daemon"});  // [daemon]: the daemon's own (daemon_config.hpp)
+  f.allow_tables({"files", "engine", "cueing", "guard", "twin", "daemon"});  // [daemon]: the daemon's own (daemon_config.hpp)
   EngineConfig c;
   c.file = f.path();
   const fs::path dir = f.directory();
@@ -38,6 +38,23 @@ EngineConfig read_engine(const TomlFile& f) {
     const double rate = s.optional_number("tick_rate_Hz", Range::closed(100.0, 10000.0)).value_or(1000.0);
     c.dt = 1.0 / rate;
     c.plant_enabled = s.optional_choice("plant", {"on", "off"}).value_or("on") == "on";
+  }
+  {
+    // [cueing]: which algorithm; for the MPC where its solves run and how long they have.
+    auto s = f.section("cueing", {"algorithm", "execution", "delay_ms"}, false);
+    c.cueing = s.optional_choice("algorithm", {"classical", "mpc"}).value_or("classical") == "mpc"
+                   ? CueingAlgorithm::Mpc
+                   : CueingAlgorithm::Classical;
+    c.cueing_execution = s.optional_choice("execution", {"thread", "inline"}).value_or("thread") == "inline"
+                             ? CueingExecution::Inline
+                             : CueingExecution::Thread;
+    const double delay = s.optional_number("delay_ms", Range::non_negative()).value_or(10.0) * 1e-3;
+    const double ticks = delay / c.dt;
+    if (std::abs(ticks - std::round(ticks)) > 1e-6)
+      s.fail("delay_ms", "is " + detail::fmt(delay * 1e3) + " ms; must be a whole number of engine ticks (" +
+                             detail::fmt(c.dt * 1e3) + " ms)");
+    c.cueing_delay_ticks = int(std::lround(ticks));
+    f.bind("delay", "cueing", "delay_ms");
   }
   {
     auto s = f.section("guard", {"stroke_margin_m", "braking_fraction", "tracking_frequency_radps",
@@ -88,7 +105,16 @@ EngineConfig read_engine(const TomlFile& f) {
   {
     const TomlFile cf(c.cueing_file);
     bool gravity_given = false;
-    c.washout = read_washout(cf, &gravity_given);
+    if (c.cueing == CueingAlgorithm::Mpc) {
+      c.mpc = read_mpc(cf, c.washout, &gravity_given, c.dt);
+      // The delay is checked against the MPC's step here, where both are known.
+      const int step_ticks = int(std::lround(c.mpc.step / c.dt));
+      if (c.cueing_delay_ticks > step_ticks)
+        f.fail_field(ParamError{"delay", "is " + std::to_string(c.cueing_delay_ticks) + " ticks; must be at most one MPC step (" +
+                                             std::to_string(step_ticks) + " ticks, " + c.cueing_file.string() + ")"});
+    } else {
+      c.washout = read_washout(cf, &gravity_given);
+    }
     // Not given in the cueing file (its 9.81 is a default): the platform's applies.
     if (!gravity_given) {
       c.washout.gravity = c.platform.gravity;

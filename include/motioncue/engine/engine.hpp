@@ -24,7 +24,9 @@ namespace motioncue {
 
 class PlatformModel;
 class HydraulicPlant;
+class MpcCueing;
 struct CapacityReport;
+struct MpcStats;
 
 class Engine {
  public:
@@ -55,6 +57,16 @@ class Engine {
   /// neutral pose, e.g. at the end of an engage ramp. The guard, servo and plant keep their
   /// state. Real-time safe.
   void restart_cueing() noexcept;
+
+  /// MPC cueing (cueing = Mpc): a solve that a tick requested is waiting. Real-time safe.
+  bool cueing_solve_pending() const noexcept;
+  /// Runs that solve now and hands its plan to the loop (not real-time: about a millisecond).
+  /// Offline programs call it after every step() (CueingExecution::Inline); the daemon calls
+  /// it from a worker thread. Returns whether it solved. No-op for the classical washout.
+  bool solve_cueing();
+  /// The MPC, or null for the classical washout (its statistics, preview, linear law).
+  MpcCueing* mpc() noexcept;
+  const MpcCueing* mpc() const noexcept;
 
   /// Simulates a change of the supply pressure (Pa) from the next tick on.
   void set_supply_pressure(double pressure) noexcept;

@@ -8,6 +8,7 @@
 
 #include <optional>
 
+#include "motioncue/cueing/mpc_params.hpp"
 #include "motioncue/cueing/washout_params.hpp"
 #include "motioncue/engine/guard_params.hpp"
 #include "motioncue/hydraulics/hydraulic_params.hpp"
@@ -17,6 +18,18 @@
 
 namespace motioncue {
 
+/// Which cueing algorithm turns the vehicle's motion into the platform's (docs/cueing.md).
+enum class CueingAlgorithm {
+  Classical,  ///< the classical washout with tilt coordination (thesis 3.4)
+  Mpc,        ///< model-predictive cueing over the vestibular models (mpc_cueing.hpp)
+};
+
+/// Where the MPC's solves run (they never run inside Engine::step()).
+enum class CueingExecution {
+  Inline,  ///< the caller solves between ticks (Engine::solve_cueing): replay, OMCT, offline loops
+  Thread,  ///< a worker thread solves (the daemon runs one)
+};
+
 struct EngineParams {
   PlatformParams platform;
   HydraulicParams hydraulics;            ///< the actuators as the servo's model knows them
@@ -25,7 +38,15 @@ struct EngineParams {
   /// feedforward keeps using `hydraulics`.
   std::optional<HydraulicParams> twin_hydraulics;
   ServoConfig servo;                     ///< PID, feedforward and the plant's numerical settings
+  /// The classical washout's tuning. Its [reference] (head point, gravity) and
+  /// [input_limits] are the simulator's reference for either algorithm.
   WashoutParams washout;
+  CueingAlgorithm cueing = CueingAlgorithm::Classical;
+  MpcParams mpc;                         ///< the MPC's tuning (cueing = Mpc)
+  CueingExecution cueing_execution = CueingExecution::Thread;
+  /// Ticks between an MPC request and the tick its plan drives first (0 to one MPC step);
+  /// the solve has this long.
+  int cueing_delay_ticks = 10;
   VehicleParams vehicle;
   GuardParams guard;
   double dt = 1e-3;                      ///< s, the tick (1 kHz)

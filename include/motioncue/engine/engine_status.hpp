@@ -26,6 +26,9 @@ enum EngineFlag : std::uint32_t {
   /// washout's request: on a guard tick and on the ticks after one while the guard's error
   /// decays (informational: it raises no code of its own).
   kEngineCommandFromLegs = 1u << 11,
+  kEngineMpcLate = 1u << 12,     ///< MPC: the plan due this tick had not arrived (the last one goes on)
+  kEngineMpcFailed = 1u << 13,   ///< MPC: a solve gave no usable plan (the last one goes on)
+  kEngineMpcFallback = 1u << 14, ///< MPC: no plan covers this tick: the head returns to neutral
 };
 
 /// Most severe first (the value of `code` is the highest-ranked condition present).

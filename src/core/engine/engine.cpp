@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motioncue/cueing/classical_washout.hpp"
+#include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/cueing/simulator_cue.hpp"
 #include "motioncue/dynamics/inverse_dynamics.hpp"
 #include "motioncue/engine/workspace_guard.hpp"
@@ -18,6 +19,11 @@
 namespace motioncue {
 
 namespace {
+std::unique_ptr<MpcCueing> make_mpc(const EngineParams& c) {
+  if (c.cueing != CueingAlgorithm::Mpc) return nullptr;
+  return std::make_unique<MpcCueing>(c.mpc, c.washout, c.platform, c.guard, c.dt, c.cueing_delay_ticks);
+}
+
 std::unique_ptr<HydraulicPlant> make_plant(const EngineParams& c) {
   if (!c.plant_enabled) return nullptr;
   return std::make_unique<HydraulicPlant>(c.plant_hydraulics(), c.servo.plant);
@@ -42,6 +48,7 @@ struct Engine::Impl {
   EngineParams config_;
   PlatformModel model_;
   ClassicalWashout washout_;
+  std::unique_ptr<MpcCueing> mpc_;  // cueing = Mpc (a static choice: one branch per tick)
   WorkspaceGuard guard_;
   LegServo servo_;
   std::unique_ptr<HydraulicPlant> plant_;
@@ -66,6 +73,7 @@ Engine::Impl::Impl(const EngineParams& config)
     : config_(config),
       model_(config.platform),
       washout_(config.washout, config.dt),
+      mpc_(make_mpc(config)),
       guard_(config.platform.limits, config.guard, config.dt),
       servo_(config.servo.servo, config.hydraulics),
       plant_(make_plant(config)),
@@ -87,7 +95,14 @@ void Engine::set_supply_pressure(double pressure) noexcept {
 
 void Engine::reset() noexcept { impl_->reset_at(impl_->model_.neutral_lengths()); }
 void Engine::reset_at(const LegVector& lengths) noexcept { impl_->reset_at(lengths); }
-void Engine::restart_cueing() noexcept { impl_->washout_.reset(); }
+void Engine::restart_cueing() noexcept {
+  impl_->washout_.reset();
+  if (impl_->mpc_) impl_->mpc_->reset();
+}
+bool Engine::cueing_solve_pending() const noexcept { return impl_->mpc_ && impl_->mpc_->solve_pending(); }
+bool Engine::solve_cueing() { return impl_->mpc_ && impl_->mpc_->solve(); }
+MpcCueing* Engine::mpc() noexcept { return impl_->mpc_.get(); }
+const MpcCueing* Engine::mpc() const noexcept { return impl_->mpc_.get(); }
 EngineStatus Engine::step(const VehicleState& input) noexcept { return impl_->step(input); }
 EngineStatus Engine::step_legs(const LegState& desired) noexcept { return impl_->step_legs(desired); }
 const EngineOutput& Engine::output() const noexcept { return impl_->out_; }
@@ -103,6 +118,7 @@ const HydraulicPlant* Engine::plant() const noexcept { return impl_->plant_.get(
 
 void Engine::Impl::reset_at(const LegVector& lengths) noexcept {
   washout_.reset();
+  if (mpc_) mpc_->reset();
   guard_.reset(lengths);
   const LegVector L0 = guard_.command().length;
   PlatformPose pose0;
@@ -197,7 +213,13 @@ EngineStatus Engine::Impl::step(const VehicleState& input) noexcept {
   out_.vehicle_head = head_motion(v, config_.vehicle.p_VoH_V, config_.washout.gravity);
 
   // Washout (rejects non-finite samples itself, holding the last good one).
-  const WashoutStatus ws = washout_.step(out_.vehicle_head, out_.washout);
+  const WashoutStatus ws = mpc_ ? mpc_->step(out_.tick, out_.vehicle_head, out_.washout)
+                                : washout_.step(out_.vehicle_head, out_.washout);
+  if (mpc_) {
+    if (mpc_->late_this_tick()) out_.status.flags |= kEngineMpcLate;
+    if (mpc_->failed_this_tick()) out_.status.flags |= kEngineMpcFailed;
+    if (!mpc_->planned_this_tick()) out_.status.flags |= kEngineMpcFallback;
+  }
   if (ws == WashoutStatus::InputRejected) raise(out_.status, EngineCode::InputRejected, kEngineInputRejected);
   if (ws == WashoutStatus::InputLimited) raise(out_.status, EngineCode::InputLimited, kEngineInputLimited);
 
@@ -286,6 +308,7 @@ void Engine::Impl::finish_tick() noexcept {
   out_.simulator_head = simulator_head_motion(out_.actual, config_.washout.p_PoH_P, g);
   out_.perceived_vehicle = vestibular_vehicle_.step(out_.vehicle_head.f_H, out_.vehicle_head.w_H);
   out_.perceived_simulator = vestibular_simulator_.step(out_.simulator_head.f_H, out_.simulator_head.w_H);
+  if (mpc_ && cueing_) mpc_->end_tick(out_.tick, vestibular_vehicle_, vestibular_simulator_);
 }
 
 }  // namespace motioncue

@@ -240,6 +240,7 @@ OmctPoint run_omct_point(const EngineConfig& config, const OmctTest& test, doubl
       VehicleState in = i > delay ? ring[std::size_t((i - delay) % (delay + 1))] : VehicleState{};
       in.time = t;
       engine.step(in);
+      engine.solve_cueing();  // MPC: inline, its plan applies `delay` ticks later
       tick_limits(engine, r.cueing_limits, r.whole_limits);
       if (i <= n_settle) continue;
       const EngineOutput& o = engine.output();

@@ -1,3 +1,4 @@
+#include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/hydraulics/capacity_monitor.hpp"
 #include "motioncue/platform_model.hpp"
 #include "motioncue/tools/replay.hpp"
@@ -284,10 +285,19 @@ ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, c
   if (input.states.empty()) throw std::runtime_error(input.source + ": no vehicle samples to replay");
   ReplayRecorder rec(config, input.name, input.source, input.states.size(), options);
   Engine engine(config);
+  if (MpcCueing* mpc = engine.mpc(); mpc && config.mpc.prediction == MpcPrediction::Preview) {
+    // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1).
+    mpc->set_preview([&input, &config](long tick, HeadMotion& head) {
+      if (tick < 1 || tick > long(input.states.size())) return false;
+      head = head_motion(input.states[std::size_t(tick - 1)], config.vehicle.p_VoH_V, config.washout.gravity);
+      return true;
+    });
+  }
   using clock = std::chrono::steady_clock;
   for (const VehicleState& v : input.states) {
     const auto t0 = clock::now();
     engine.step(v);
+    engine.solve_cueing();  // the MPC's solve, inline (its plan applies `delay` ticks later, as in the daemon)
     rec.record(engine.output(), std::chrono::duration<double>(clock::now() - t0).count());
   }
   return rec.finish(engine);

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "motioncue/hydraulics/capacity_monitor.hpp"
+#include "motioncue/cueing/mpc_cueing.hpp"
 #include "tools/report/json_writer.hpp"
 
 namespace motioncue::report {
@@ -81,6 +82,26 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
     j.key("pump_flow_max_m3ps").value(config.hydraulics.pump_flow_max);
     j.key("pump_power_max_W").value(config.hydraulics.pump_power_max);
     j.key("within_capacity").value(r.within_capacity());
+    j.end();
+  }
+  j.key("cueing").value(config.cueing == CueingAlgorithm::Mpc ? "mpc" : "classical");
+  if (const MpcCueing* mpc = engine.mpc()) {
+    // The MPC's solves (docs/cueing.md): how many, late, failed, and their time on this machine.
+    const MpcStats st = mpc->stats();
+    j.key("mpc").object();
+    j.key("prediction").value(config.mpc.prediction == MpcPrediction::Hold    ? "hold"
+                              : config.mpc.prediction == MpcPrediction::Decay ? "decay"
+                                                                              : "preview");
+    j.key("qp_variables").value(long(mpc->qp_variables()));
+    j.key("qp_rows").value(long(mpc->qp_rows()));
+    j.key("solves").value(st.solves);
+    j.key("late").value(st.late);
+    j.key("failed").value(st.failed);
+    j.key("fallback_ticks").value(st.fallback_ticks);
+    j.key("solve_us_p50").value(st.solve_us_p50);
+    j.key("solve_us_p99").value(st.solve_us_p99);
+    j.key("solve_us_max").value(st.solve_us_max);
+    j.key("iterations_max").value(st.iterations_max);
     j.end();
   }
   j.end();
