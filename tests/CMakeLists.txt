@@ -29,6 +29,7 @@ if(MOTIONCUE_BUILD_TESTS)
     cueing/test_euler_rates.cpp
     cueing/test_classical_washout.cpp
     cueing/test_thesis_cases.cpp
+    cueing/test_mpc.cpp
     vehicle/test_half_car.cpp
     vehicle/test_head_motion.cpp
     vehicle/test_specific_force.cpp

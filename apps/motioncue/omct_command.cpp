@@ -60,8 +60,7 @@ int run(const OmctArgs& a) {
     if (p.whole_limits != kOmctNone) ++limited;
   }
   if (!a.quiet) {
-    const EngineConfig oc = omct_engine_config(c);
-    const ClassicalWashout washout(oc.washout, oc.dt);
+    const OmctLinearModel linear(omct_engine_config(c));
     std::printf("OMCT of %s (%s run, plant %s%s%s): %zu tests x %d frequencies, %.0f s simulated in %.1f s\n",
                 c.file.string().c_str(), a.short_run ? "short" : "full",
                 c.plant_enabled ? "on, " : "off", c.plant_enabled ? to_string(c.servo.plant.integrator) : "",
@@ -75,7 +74,7 @@ int run(const OmctArgs& a) {
       std::string lims;
       for (const OmctPoint& p : pts) {
         if (p.test->name != std::string(t.name)) continue;
-        const std::complex<double> H = omct_linear_response(washout, t, p.omega, o);
+        const std::complex<double> H = linear.response(t, p.omega, o);
         dg = std::max(dg, std::abs(std::abs(p.cueing) / std::abs(H) - 1.0));
         dp = std::max(dp, std::abs(std::arg(p.cueing / H)) * 180 / M_PI);
         hi = &p;

@@ -48,7 +48,7 @@ EngineConfig read_engine(const TomlFile& f) {
     c.cueing_execution = s.optional_choice("execution", {"thread", "inline"}).value_or("thread") == "inline"
                              ? CueingExecution::Inline
                              : CueingExecution::Thread;
-    const double delay = s.optional_number("delay_ms", Range::non_negative()).value_or(10.0) * 1e-3;
+    const double delay = s.optional_number("delay_ms", Range::non_negative()).value_or(5.0) * 1e-3;
     const double ticks = delay / c.dt;
     if (std::abs(ticks - std::round(ticks)) > 1e-6)
       s.fail("delay_ms", "is " + detail::fmt(delay * 1e3) + " ms; must be a whole number of engine ticks (" +
@@ -109,8 +109,8 @@ EngineConfig read_engine(const TomlFile& f) {
       c.mpc = read_mpc(cf, c.washout, &gravity_given, c.dt);
       // The delay is checked against the MPC's step here, where both are known.
       const int step_ticks = int(std::lround(c.mpc.step / c.dt));
-      if (c.cueing_delay_ticks > step_ticks)
-        f.fail_field(ParamError{"delay", "is " + std::to_string(c.cueing_delay_ticks) + " ticks; must be at most one MPC step (" +
+      if (c.cueing_delay_ticks >= step_ticks)
+        f.fail_field(ParamError{"delay", "is " + std::to_string(c.cueing_delay_ticks) + " ticks; must be less than one MPC step (" +
                                              std::to_string(step_ticks) + " ticks, " + c.cueing_file.string() + ")"});
     } else {
       c.washout = read_washout(cf, &gravity_given);

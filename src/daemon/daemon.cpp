@@ -40,6 +40,10 @@ Daemon::Impl::Impl(const EngineParams& e, const DaemonParams& d)
       cond(d.input_fade_after, d.input_fade_time, e.dt),
       gate(InputGateParams{d.seq_window, d.seq_relock_samples, 0.5 * d.input_fade_after, d.input_park_after,
                            d.allowed_source_ids}) {
+  if (e.cueing == CueingAlgorithm::Mpc && e.cueing_execution == CueingExecution::Inline)
+    throw ConfigError("", 0, "[cueing] execution",
+                      "is \"inline\"; the daemon solves the MPC in a worker thread (an inline solve would run in "
+                      "the 1 kHz loop): use \"thread\"");
   std::strncpy(version, Daemon::version(), sizeof version - 1);
   for (const std::string& a : d.allowed_senders) {
     if (a == "local") {
@@ -136,6 +140,18 @@ int Daemon::run(const DaemonRunOptions& options) {
     pthread_setname_np(pthread_self(), "mc-rt");
     d.realtime_loop(realtime);
   });
+  // MPC cueing: its solves run here, never in the real-time thread; a plan requested at tick
+  // k drives the ticks after k + delay (a plan later than that is late: the loop goes on
+  // with the last one).
+  std::thread mpc;
+  if (d.core.engine().mpc()) {
+    mpc = std::thread([&] {
+      pthread_setname_np(pthread_self(), "mc-mpc");
+      while (!d.rt_done.load(std::memory_order_acquire)) {
+        if (!d.core.engine().solve_cueing()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    });
+  }
   if (options.duration > 0.0) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.duration);
     while (!d.rt_done.load() && std::chrono::steady_clock::now() < until)
@@ -143,6 +159,7 @@ int Daemon::run(const DaemonRunOptions& options) {
     request_stop();
   }
   rt.join();
+  if (mpc.joinable()) mpc.join();
   publisher.join();
   d.stop_receiving.store(true, std::memory_order_release);
   receiver.join();

@@ -140,6 +140,9 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
     }
     const auto t0 = std::chrono::steady_clock::now();
     core.step(c.state, c.cue_gain, held, have);
+    // MPC: the daemon's worker solved each request before its plan was due (else the log
+    // shows a late plan and the replay differs); inline here gives the same plans.
+    core.engine().solve_cueing();
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const EngineOutput& o = core.engine().output();
     r.max_length_diff = std::max(r.max_length_diff, (o.legs_command.length - c.length).cwiseAbs().maxCoeff());

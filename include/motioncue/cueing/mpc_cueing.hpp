@@ -47,7 +47,7 @@ struct MpcStats {
   long requests = 0;
   long solves = 0;
   long late = 0;     ///< plans that arrived after their application tick (discarded)
-  long failed = 0;   ///< solves that gave no usable plan
+  long failed = 0;   ///< solves that gave no usable plan (failed, or refused by the loop: a jerk not finite or absurd)
   long fallback_ticks = 0;  ///< ticks on the return-to-neutral law (no plan left)
   double solve_us_p50 = 0.0, solve_us_p99 = 0.0, solve_us_max = 0.0;
   long iterations_max = 0;
@@ -60,7 +60,8 @@ class MpcCueing {
   /// Validates `p` (ConfigError naming the field) and builds the prediction model, the
   /// condensed cost and the solver for the platform (configuration time; allocates).
   /// `reference` gives the head point, gravity and input limits (the cueing file's
-  /// [reference] and [input_limits]); `delay_ticks` ≤ one step.
+  /// [reference] and [input_limits]); 0 ≤ `delay_ticks` < one step (so each plan is due
+  /// before the next request).
   MpcCueing(const MpcParams& p, const WashoutParams& reference, const PlatformParams& platform,
             const GuardParams& guard, double dt, int delay_ticks);
   ~MpcCueing();
@@ -90,6 +91,9 @@ class MpcCueing {
 
   /// A request is waiting for solve().
   bool solve_pending() const noexcept { return pending_.load(std::memory_order_acquire); }
+  /// Requests posted and solves finished so far (atomic counters, for a caller that waits).
+  long requests_posted() const noexcept { return requests_n_.load(std::memory_order_acquire); }
+  long solves_done() const noexcept { return solves_n_.load(std::memory_order_acquire); }
   /// Solves the pending request (if any) and hands the plan to the loop. Not real-time:
   /// call it between ticks (inline) or from one worker thread. Returns whether it solved.
   bool solve();
@@ -98,6 +102,12 @@ class MpcCueing {
   /// Returns false beyond the drive's end (the last sample is then held).
   using Preview = std::function<bool(long tick, HeadMotion& head)>;
   void set_preview(Preview preview) { preview_ = std::move(preview); }
+
+  /// Fault injection for tests: the next solve's plan is late (published after its
+  /// application tick would have passed: the caller then steps on before solving), fails,
+  /// or carries non-finite jerks (which the loop must refuse).
+  enum class Fault { None, Fail, NotFinite };
+  void inject_fault(Fault f) noexcept { fault_ = f; }
 
   /// Thread-safe snapshot (the counters are written by both sides; read them when idle
   /// for exact figures).
@@ -111,10 +121,17 @@ class MpcCueing {
   int qp_variables() const noexcept;
   int qp_rows() const noexcept;
 
-  /// The unconstrained law (no constraint active) for the frequency-response test: the
-  /// closed loop u = K_x x + K_v x_v + K_u u_v at the MPC step (see mpc_cueing.cpp).
+  /// The unconstrained law (no constraint active): the first jerk of a plan is
+  ///   J = K_x x̂ + K_v x̂_v + K_u u
+  /// with x̂ the model state (33) carried to the application tick, x̂_v the vehicle's
+  /// vestibular state (15) likewise (input held) and u the vehicle input (6, deviations).
+  /// With the continuous model (A, B: ẋ = A x + B·jerk; A_v, B_v: the vehicle's vestibular
+  /// models; C_in: the linearised f and ω of x) it is the exact linear response that the
+  /// OMCT measures while no limit is touched (tools/omct.hpp, OmctLinearModel).
   struct LinearLaw {
-    Eigen::MatrixXd Ad, Bd, Kx, Kv, Ku, Phi_v, Ga_v, Gb_v, C_in;
+    Eigen::MatrixXd A, B, Av, Bv, C_in, Kx, Kv, Ku;
+    double step = 0.01, dt = 0.001;
+    int step_ticks = 10, delay_ticks = 10;
   };
   LinearLaw linear_law() const;
 
@@ -160,12 +177,13 @@ class MpcCueing {
   detail::TripleBuffer<Plan> plans_;
   std::atomic<bool> pending_{false};
   Preview preview_;
+  Fault fault_ = Fault::None;
   bool pending_plan_ = false;         // plans_.read_slot() waits for its application tick
   // Solver side.
   Plan solver_prev_;                  // the last plan solved (the next linearisation)
   std::vector<double> u_pred_;        // the predicted vehicle input, (steps + 1) × 6
   // Counters (loop: requests, late, fallback; solver: solves, failed, times).
-  std::atomic<long> requests_n_{0}, late_n_{0}, fallback_n_{0}, solves_n_{0}, failed_n_{0};
+  std::atomic<long> requests_n_{0}, late_n_{0}, fallback_n_{0}, solves_n_{0}, failed_n_{0}, rejected_n_{0};
   std::vector<std::uint32_t> solve_hist_;  // 10 µs bins, solver side
   double solve_max_us_ = 0.0;
   long iterations_max_ = 0;

@@ -44,9 +44,9 @@ struct EngineParams {
   CueingAlgorithm cueing = CueingAlgorithm::Classical;
   MpcParams mpc;                         ///< the MPC's tuning (cueing = Mpc)
   CueingExecution cueing_execution = CueingExecution::Thread;
-  /// Ticks between an MPC request and the tick its plan drives first (0 to one MPC step);
-  /// the solve has this long.
-  int cueing_delay_ticks = 10;
+  /// Ticks between an MPC request and the tick its plan drives first (less than one MPC
+  /// step); the solve has this long.
+  int cueing_delay_ticks = 5;
   VehicleParams vehicle;
   GuardParams guard;
   double dt = 1e-3;                      ///< s, the tick (1 kHz)

@@ -26,6 +26,7 @@
 /// Offline (allocates, may throw ConfigError naming the bad option).
 
 #include <complex>
+#include <memory>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -88,9 +89,11 @@ enum OmctLimit : std::uint32_t {
   kOmctSaturated = 1u << 5,     ///< plant: valve current, load pressure, supply or end stop (whole chain)
   kOmctEngineError = 1u << 6,   ///< fk_failed, dynamics_singular or plant_failed
   kOmctUnsteady = 1u << 7,      ///< the response had not settled within max_blocks
+  kOmctMpcConstraint = 1u << 8, ///< MPC: a constraint of the plan was active (legs or tilt rate at a limit)
+  kOmctMpcSolve = 1u << 9,      ///< MPC: a solve was late or failed, or no plan covered a tick
 };
 /// "none", or the names of the flags joined by '+': input_limit, scaling, tilt_rate,
-/// tilt_angle, guard, saturated, engine_error, unsteady.
+/// tilt_angle, guard, saturated, engine_error, unsteady, mpc_constraint, mpc_solve.
 std::string omct_limit_names(std::uint32_t flags);
 
 struct OmctOptions {
@@ -174,5 +177,32 @@ std::vector<OmctPoint> run_omct(const EngineConfig& config, const std::vector<Om
 /// roll responses above (this step's attitude: no delay between the channels).
 std::complex<double> omct_linear_response(const ClassicalWashout& washout, const OmctTest& test, double omega,
                                           const OmctOptions& options);
+
+/// The exact linear response of an engine configuration's cueing chain, classical washout
+/// (omct_linear_response above) or MPC, built once for many tests and frequencies.
+///
+/// For the MPC, the unconstrained law (MpcCueing::LinearLaw) in closed loop at its step Ts
+/// = m ticks with the delay D: with z = e^{jωTs}, the plan's first jerk J (a phasor) and the
+/// model state X at the step instants,
+///   J = K_x (A_D X + B_D J/z) + K_v (Φ_vD X_v + Γ_vD U) + K_u U,
+///   z X = A_{m−D} (A_D X + B_D J/z) + B_{m−D} J,
+/// X_v the vehicle's vestibular state phasor at 1 kHz (the engine's FOH filters), U the
+/// vehicle input; the response is the average over the step's ticks τ of the output phasor
+/// at sm + τ, times e^{−jωτdt} (the fundamental of the 1 kHz output). It is what the OMCT
+/// measures while no constraint of the plan is active and the angles are small.
+class OmctLinearModel {
+ public:
+  explicit OmctLinearModel(const EngineParams& config);
+  ~OmctLinearModel();
+  OmctLinearModel(const OmctLinearModel&) = delete;
+  OmctLinearModel& operator=(const OmctLinearModel&) = delete;
+  std::complex<double> response(const OmctTest& test, double omega, const OmctOptions& options) const;
+
+ private:
+  struct Mpc;
+  std::unique_ptr<ClassicalWashout> washout_;
+  std::unique_ptr<Mpc> mpc_;
+  double dt_;
+};
 
 }  // namespace motioncue

@@ -26,7 +26,7 @@ double omct_phase_near(std::complex<double> measured, double reference_deg);
 
 /// The linear model's phase (deg) at ω, unwrapped continuously from the lowest OMCT
 /// frequency up (starting in (−180°, 180°]).
-double omct_model_phase(const ClassicalWashout& washout, const OmctTest& test, double omega,
+double omct_model_phase(const OmctLinearModel& model, const OmctTest& test, double omega,
                         const OmctOptions& options);
 
 /// Writes the report of `points` (from run_omct with `config` and `options`) into `out_dir`.

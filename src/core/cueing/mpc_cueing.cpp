@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "motioncue/cueing/simulator_cue.hpp"
 #include "motioncue/kinematics/rotation.hpp"
@@ -14,6 +15,9 @@ namespace {
 constexpr double kHistBin = 10.0;     // µs
 constexpr std::size_t kHistBins = 100000;  // up to 1 s
 constexpr double kFallbackFrequency = 2.0;  // rad/s: the return to neutral without a plan
+// m/s³ or rad/s³: no plan of a platform needs more (a leg's acceleration limit of 10 m/s²
+// reached in one 10 ms step is 1000 m/s³); beyond, or not finite, a plan is refused.
+constexpr double kJerkBound = 1e5;
 
 void vestibular_state(const VestibularModel& m, const Eigen::Matrix<double, 15, 1>& rest, double* out) noexcept {
   int o = 0;
@@ -34,9 +38,10 @@ MpcCueing::MpcCueing(const MpcParams& p, const WashoutParams& reference, const P
       p_PoH_P_(reference.p_PoH_P), g_(reference.gravity) {
   if (auto e = MpcParams::validate(p, dt)) throw ConfigError(*e);
   step_ticks_ = int(std::lround(p.step / dt));
-  if (!(delay_ticks >= 0 && delay_ticks <= step_ticks_))
+  if (!(delay_ticks >= 0 && delay_ticks < step_ticks_))
     throw ConfigError(ParamError{"delay", "is " + std::to_string(delay_ticks) + " ticks; must be in [0, " +
-                                              std::to_string(step_ticks_) + "] (at most one MPC step)"});
+                                              std::to_string(step_ticks_ - 1) +
+                                              "] (less than one MPC step: each plan is due before the next request)"});
   delay_ticks_ = delay_ticks;
   horizon_ = p.horizon_steps();
   qp_ = std::make_unique<MpcQp>(p, reference, platform, guard, dt, delay_ticks);
@@ -71,7 +76,7 @@ void MpcCueing::reset() noexcept {
   pending_.store(false);
   solver_prev_.ok = false;
   solver_prev_.start_tick = -1;
-  requests_n_ = late_n_ = fallback_n_ = solves_n_ = failed_n_ = 0;
+  requests_n_ = late_n_ = fallback_n_ = solves_n_ = failed_n_ = rejected_n_ = 0;
   std::fill(solve_hist_.begin(), solve_hist_.end(), 0u);
   solve_max_us_ = 0.0;
   iterations_max_ = 0;
@@ -96,8 +101,14 @@ WashoutStatus MpcCueing::step(long tick, const HeadMotion& raw, WashoutOutput& o
     const Plan& np = plans_.read_slot();
     if (np.request_tick == awaited_request_) {
       awaited_request_ = -1;
-      if (np.ok) pending_plan_ = true;
-      else failed_now_ = true;
+      // A plan is used only if every jerk is finite and within what a leg could follow.
+      bool usable = np.ok;
+      for (std::size_t i = 0; usable && i < np.jerk.size(); ++i) usable = std::abs(np.jerk[i]) < kJerkBound;
+      if (usable) pending_plan_ = true;
+      else {
+        failed_now_ = true;
+        if (np.ok) rejected_n_.fetch_add(1, std::memory_order_relaxed);  // the solver thought it fine
+      }
     }  // else: a late plan of a request already given up (counted when it was late)
   }
   if (pending_plan_ && tick > plans_.read_slot().start_tick) {
@@ -162,7 +173,7 @@ void MpcCueing::end_tick(long tick, const VestibularModel& vehicle, const Vestib
   r.tick = tick;
   r.apply_tick = tick + delay_ticks_;
   std::copy(std::begin(kin_), std::end(kin_), r.kin);
-  // The jerk played from here to the application tick (one value: the delay is ≤ a step):
+  // The jerk played from here to the application tick (one value: the delay is < a step):
   // that of the plan waiting to start here, else of the plan in use, else the fallback's.
   const Plan* plan = pending_plan_ && plans_.read_slot().start_tick <= tick ? &plans_.read_slot()
                      : have_plan_                                        ? &current_
@@ -218,13 +229,16 @@ bool MpcCueing::solve() {
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   out.ok = flag > 0;
   out.active_constraints = active;
-  if (out.ok) {
+  if (fault_ == Fault::Fail) out.ok = false;
+  if (fault_ == Fault::NotFinite) out.jerk[0] = std::numeric_limits<double>::quiet_NaN();
+  fault_ = Fault::None;
+  if (!out.ok) {
+    failed_n_.fetch_add(1, std::memory_order_relaxed);
+  } else if (std::isfinite(out.jerk[0])) {  // (a plan the loop refuses is counted there)
     solver_prev_.ok = true;
     solver_prev_.request_tick = out.request_tick;
     solver_prev_.start_tick = out.start_tick;
     std::copy(out.jerk.begin(), out.jerk.end(), solver_prev_.jerk.begin());
-  } else {
-    failed_n_.fetch_add(1, std::memory_order_relaxed);
   }
   solve_hist_[std::min(kHistBins - 1, std::size_t(us / kHistBin))] += 1;
   solve_max_us_ = std::max(solve_max_us_, us);
@@ -239,7 +253,7 @@ MpcStats MpcCueing::stats() const {
   s.requests = requests_n_.load();
   s.solves = solves_n_.load();
   s.late = late_n_.load();
-  s.failed = failed_n_.load();
+  s.failed = failed_n_.load() + rejected_n_.load();
   s.fallback_ticks = fallback_n_.load();
   s.solve_us_max = solve_max_us_;
   s.iterations_max = iterations_max_;

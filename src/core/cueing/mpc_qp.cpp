@@ -121,6 +121,7 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   const std::vector<Channel> ch = vestibular_channels();
   Phiv_ = Mat::Zero(kNv, kNv), Gav_ = Mat::Zero(kNv, 6), Gbv_ = Mat::Zero(kNv, 6), Cv_ = Mat::Zero(6, kNv);
   PhivD_ = Mat::Identity(kNv, kNv), GavD_ = Mat::Zero(kNv, 6);
+  Avc_ = Mat::Zero(kNv, kNv), Bvc_ = Mat::Zero(kNv, 6);
   for (int a = 0; a < 6; ++a) {
     const Channel& c = ch[std::size_t(a)];
     const int n = int(c.A.rows()), o = 18 + c.offset;
@@ -133,6 +134,8 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
     Gav_.block(c.offset, a, n, 1) = Ga;
     Gbv_.block(c.offset, a, n, 1) = Gb;
     Cv_.block(a, c.offset, 1, n) = c.C;
+    Avc_.block(c.offset, c.offset, n, n) = c.A;
+    Bvc_.block(c.offset, a, n, 1) = c.B;
     if (D_ > 0) {
       foh(c.A, c.B, D_ * dt, P, Ga, Gb);
       PhivD_.block(c.offset, c.offset, n, n) = P;
@@ -142,6 +145,7 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
     const Eigen::VectorXd x_rest = -c.A.fullPivLu().solve(c.B * (a == 2 ? g_ : 0.0));
     rest_.segment(c.offset, n) = x_rest;
   }
+  Ac_ = A, Bc_ = B;
   zoh(A, B, Ts_, Ad_, Bd_);
   if (D_ > 0) zoh(A, B, D_ * dt, AdD_, BdD_);
   else AdD_ = Mat::Identity(kNx, kNx), BdD_ = Mat::Zero(kNx, kNu);
@@ -460,15 +464,18 @@ MpcCueing::LinearLaw MpcQp::linear_law() const {
     Gu += L_[std::size_t(k + 1)] * Cv_ * Ns;
   }
   MpcCueing::LinearLaw law;
-  law.Ad = Ad_;
-  law.Bd = Bd_;
+  law.A = Ac_;
+  law.B = Bc_;
+  law.Av = Avc_;
+  law.Bv = Bvc_;
+  law.C_in = Cin_;
   law.Kx = -Hf.solve(F_).topRows(kNu);
   law.Kv = -Hf.solve(Gv).topRows(kNu);
   law.Ku = -Hf.solve(Gu).topRows(kNu);
-  law.Phi_v = Phiv_;
-  law.Ga_v = Gav_;
-  law.Gb_v = Gbv_;
-  law.C_in = Cin_;
+  law.step = Ts_;
+  law.dt = Ts_ / m_step_;
+  law.step_ticks = m_step_;
+  law.delay_ticks = D_;
   return law;
 }
 

@@ -71,6 +71,7 @@ class MpcQp {
   Mat Ad_, Bd_, AdD_, BdD_;           // model at Ts and over the delay
   Mat Phiv_, Gav_, Gbv_, Cv_, PhivD_, GavD_;  // vehicle vestibular (FOH), at Ts and over the delay
   Mat Cin_, Cy_;
+  Mat Ac_, Bc_, Avc_, Bvc_;           // the continuous models (the linear law's response)
   Mat H_, F_;                         // ½UᵀHU + (F x0 + Σ L_k ŷ_k)ᵀU
   std::vector<Mat> L_;                // per step k = 1..N: nU × 6
   Vec scale_;                         // U = diag(scale) Ũ

@@ -7,6 +7,9 @@
 #include <limits>
 #include <thread>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/cueing/simulator_cue.hpp"
 #include "motioncue/smoothstep.hpp"
 #include "motioncue/param_error.hpp"
@@ -86,6 +89,13 @@ void tick_limits(const Engine& e, std::uint32_t& cueing, std::uint32_t& whole) n
   if (f & (kEngineFkFailed | kEngineDynamicsSingular)) c |= kOmctEngineError;
   if (f & kEnginePlantFailed) w |= kOmctEngineError;
   if (f & (kEngineCurrentSaturated | kEnginePressureSaturated | kEngineSupplyLow | kEngineEndStop)) w |= kOmctSaturated;
+  if (const MpcCueing* mpc = e.mpc()) {  // the MPC: its own limits instead of the washout's blocks
+    if (mpc->constrained_this_tick()) c |= kOmctMpcConstraint;
+    if (f & (kEngineMpcLate | kEngineMpcFailed)) c |= kOmctMpcSolve;
+    cueing |= c;
+    whole |= c | w;
+    return;
+  }
   const Vector3 f_dev = o.vehicle_head.f_H - Vector3(0.0, 0.0, p.gravity);
   for (int k = 0; k < 3; ++k) {
     const double lin_f = p.translational[std::size_t(k)].scaling.gain * f_dev(k);
@@ -164,7 +174,8 @@ std::string omct_limit_names(std::uint32_t flags) {
   static const std::pair<std::uint32_t, const char*> kNames[] = {
       {kOmctInputLimited, "input_limit"}, {kOmctScaling, "scaling"},     {kOmctTiltRate, "tilt_rate"},
       {kOmctTiltAngle, "tilt_angle"},     {kOmctGuard, "guard"},         {kOmctSaturated, "saturated"},
-      {kOmctEngineError, "engine_error"}, {kOmctUnsteady, "unsteady"}};
+      {kOmctEngineError, "engine_error"}, {kOmctUnsteady, "unsteady"},  {kOmctMpcConstraint, "mpc_constraint"},
+      {kOmctMpcSolve, "mpc_solve"}};
   std::string s;
   for (const auto& [bit, name] : kNames)
     if (flags & bit) s += (s.empty() ? "" : "+") + std::string(name);
@@ -349,6 +360,140 @@ std::complex<double> omct_linear_response(const ClassicalWashout& w, const OmctT
   }
   const long delay = std::lround(options.input_delay / w.dt());
   return H * std::polar(1.0, -omega * double(delay) * w.dt());
+}
+
+// ---- the linear model of either algorithm ----------------------------------------------------
+
+struct OmctLinearModel::Mpc {
+  using Mat = Eigen::MatrixXd;
+  using CMat = Eigen::MatrixXcd;
+  MpcCueing::LinearLaw law;
+  Mat AD, BD, Arest_step, Brest_step;  // ZOH over the delay and over the rest of the step
+  std::vector<Mat> Atau, Btau;         // ZOH over τ = 1..m ticks
+  Mat Phiv1, Gav1, Gbv1, PhivD, GavD;  // vehicle vestibular: FOH at one tick; held input over the delay
+  double g;
+
+  static void zoh(const Mat& A, const Mat& B, double T, Mat& Phi, Mat& Gam) {
+    const Eigen::Index n = A.rows(), m = B.cols();
+    Mat M = Mat::Zero(n + m, n + m);
+    M.topLeftCorner(n, n) = A * T;
+    M.topRightCorner(n, m) = B * T;
+    const Mat X = M.exp();
+    Phi = X.topLeftCorner(n, n);
+    Gam = X.topRightCorner(n, m);
+  }
+  // MIMO first-order hold: exp([[A T, B T, 0], [0, 0, I], [0, 0, 0]]).
+  static void foh(const Mat& A, const Mat& B, double T, Mat& Phi, Mat& Ga, Mat& Gb) {
+    const Eigen::Index n = A.rows(), m = B.cols();
+    Mat G = Mat::Zero(n + 2 * m, n + 2 * m);
+    G.topLeftCorner(n, n) = A * T;
+    G.block(0, n, n, m) = B * T;
+    G.block(n, n + m, m, m) = Mat::Identity(m, m);
+    const Mat X = G.exp();
+    Phi = X.topLeftCorner(n, n);
+    Ga = X.block(0, n, n, m);
+    Gb = X.block(0, n + m, n, m);
+  }
+
+  Mpc(const MpcCueing& mpc, double gravity) : law(mpc.linear_law()), g(gravity) {
+    const int m = law.step_ticks, D = law.delay_ticks;
+    const double dt = law.dt;
+    zoh(law.A, law.B, D * dt, AD, BD);
+    zoh(law.A, law.B, (m - D) * dt, Arest_step, Brest_step);
+    for (int t = 1; t <= m; ++t) {
+      Mat P, G;
+      zoh(law.A, law.B, t * dt, P, G);
+      Atau.push_back(P);
+      Btau.push_back(G);
+    }
+    foh(law.Av, law.Bv, dt, Phiv1, Gav1, Gbv1);
+    Mat Gb_unused;
+    foh(law.Av, law.Bv, D * dt, PhivD, GavD, Gb_unused);
+  }
+
+  // Output phasor per unit input: `input` (6: f_x, f_y, f_z deviations, ω) and `out` (1 × 33).
+  std::complex<double> response(const Eigen::Matrix<std::complex<double>, 6, 1>& U, const Eigen::RowVectorXd& out,
+                                double omega) const {
+    using cd = std::complex<double>;
+    const int m = law.step_ticks, D = law.delay_ticks;
+    const double dt = law.dt, Ts = law.step;
+    const cd z = std::polar(1.0, omega * Ts), z1 = std::polar(1.0, omega * dt);
+    const Eigen::Index nx = law.A.rows(), nv = law.Av.rows();
+    // The vehicle's vestibular state at the step instants (1 kHz FOH, steady state).
+    const CMat Xv = (z1 * CMat::Identity(nv, nv) - Phiv1.cast<cd>())
+                        .partialPivLu()
+                        .solve((Gav1 - Gbv1).cast<cd>() * U + z1 * Gbv1.cast<cd>() * U);
+    const Eigen::Matrix<cd, Eigen::Dynamic, 1> Xv_hat = PhivD.cast<cd>() * Xv + GavD.cast<cd>() * U;
+    // Unknowns [X (nx); J (6)]:
+    //   (z I − A_r A_D) X − (A_r B_D / z + B_r) J = 0
+    //   −K_x A_D X + (I − K_x B_D / z) J = K_v X̂_v + K_u U
+    const Eigen::Index n = nx + 6;
+    CMat S = CMat::Zero(n, n);
+    Eigen::Matrix<cd, Eigen::Dynamic, 1> rhs = Eigen::Matrix<cd, Eigen::Dynamic, 1>::Zero(n);
+    const Mat ArAD = Arest_step * AD;
+    S.topLeftCorner(nx, nx) = z * CMat::Identity(nx, nx) - ArAD.cast<cd>();
+    S.topRightCorner(nx, 6) = -((Arest_step * BD).cast<cd>() / z + Brest_step.cast<cd>());
+    S.bottomLeftCorner(6, nx) = -(law.Kx * AD).cast<cd>();
+    S.bottomRightCorner(6, 6) = CMat::Identity(6, 6) - (law.Kx * BD).cast<cd>() / z;
+    rhs.tail(6) = law.Kv.cast<cd>() * Xv_hat + law.Ku.cast<cd>() * U;
+    const Eigen::Matrix<cd, Eigen::Dynamic, 1> sol = S.partialPivLu().solve(rhs);
+    const auto X = sol.head(nx);
+    const auto J = sol.tail(6);
+    // The output at the step's ticks: the previous plan's jerk up to the delay, then this one's.
+    cd sum = 0.0;
+    const Eigen::Matrix<cd, Eigen::Dynamic, 1> xD = AD.cast<cd>() * X + BD.cast<cd>() * J / z;
+    for (int t = 1; t <= m; ++t) {
+      Eigen::Matrix<cd, Eigen::Dynamic, 1> xt;
+      if (t <= D)
+        xt = Atau[std::size_t(t - 1)].cast<cd>() * X + Btau[std::size_t(t - 1)].cast<cd>() * J / z;
+      else
+        xt = Atau[std::size_t(t - D - 1)].cast<cd>() * xD + Btau[std::size_t(t - D - 1)].cast<cd>() * J;
+      sum += (out.cast<cd>() * xt)(0) * std::polar(1.0, -omega * t * dt);
+    }
+    return sum / double(m);
+  }
+};
+
+OmctLinearModel::OmctLinearModel(const EngineParams& config) : dt_(config.dt) {
+  const EngineConfig c = omct_engine_config(EngineConfig{config});
+  if (c.cueing == CueingAlgorithm::Mpc) {
+    const MpcCueing mpc(c.mpc, c.washout, c.platform, c.guard, c.dt, c.cueing_delay_ticks);
+    mpc_ = std::make_unique<Mpc>(mpc, c.washout.gravity);
+  } else {
+    washout_ = std::make_unique<ClassicalWashout>(c.washout, c.dt);
+  }
+}
+
+OmctLinearModel::~OmctLinearModel() = default;
+
+std::complex<double> OmctLinearModel::response(const OmctTest& test, double omega, const OmctOptions& options) const {
+  if (washout_) return omct_linear_response(*washout_, test, omega, options);
+  const double g = mpc_->g, G = options.rotation_tilts_gravity ? g : 0.0;
+  using cd = std::complex<double>;
+  const cd jw(0.0, omega);
+  // The vehicle input per unit test input: specific-force deviation and body rate.
+  Eigen::Matrix<cd, 6, 1> U = Eigen::Matrix<cd, 6, 1>::Zero();
+  switch (test.input) {
+    case OmctAxis::Roll: U[1] = G, U[3] = jw; break;    // f_y = g φ, ω_x = φ̇
+    case OmctAxis::Pitch: U[0] = -G, U[4] = jw; break;  // f_x = −g θ, ω_y = θ̇
+    case OmctAxis::Yaw: U[5] = jw; break;
+    case OmctAxis::Surge: U[0] = 1.0; break;
+    case OmctAxis::Sway: U[1] = 1.0; break;
+    case OmctAxis::Heave: U[2] = 1.0; break;
+  }
+  // The output: an attitude angle of the model state, or its linearised specific force.
+  Eigen::RowVectorXd out = Eigen::RowVectorXd::Zero(mpc_->law.A.rows());
+  switch (test.output) {
+    case OmctAxis::Roll: out[9] = 1.0; break;
+    case OmctAxis::Pitch: out[12] = 1.0; break;
+    case OmctAxis::Yaw: out[15] = 1.0; break;
+    case OmctAxis::Surge: out = mpc_->law.C_in.row(0); break;
+    case OmctAxis::Sway: out = mpc_->law.C_in.row(1); break;
+    case OmctAxis::Heave: out = mpc_->law.C_in.row(2); break;
+  }
+  const cd H = mpc_->response(U, out, omega);
+  const long delay = std::lround(options.input_delay / dt_);
+  return H * std::polar(1.0, -omega * double(delay) * dt_);
 }
 
 }  // namespace motioncue

@@ -63,15 +63,15 @@ double omct_phase_near(std::complex<double> measured, double reference_deg) {
   return reference_deg + wrap180(std::arg(measured) * kRad2Deg - reference_deg);
 }
 
-double omct_model_phase(const ClassicalWashout& washout, const OmctTest& test, double omega,
+double omct_model_phase(const OmctLinearModel& model, const OmctTest& test, double omega,
                         const OmctOptions& options) {
   // Unwrap along a fine grid from the lowest OMCT frequency (or from ω if lower).
   const double w0 = std::min(omct_frequency(0), omega);
-  double phase = std::arg(omct_linear_response(washout, test, w0, options)) * kRad2Deg;
+  double phase = std::arg(model.response(test, w0, options)) * kRad2Deg;
   const int steps = std::max(1, int(std::ceil(std::log10(omega / w0) * 400.0)));
   for (int i = 1; i <= steps; ++i) {
     const double w = w0 * std::pow(omega / w0, double(i) / steps);
-    phase = omct_phase_near(omct_linear_response(washout, test, w, options), phase);
+    phase = omct_phase_near(model.response(test, w, options), phase);
   }
   return phase;
 }
@@ -91,7 +91,7 @@ std::string write_omct_report(const std::vector<OmctPoint>& points, const Engine
   } cleanup{tmp};
 
   const EngineConfig c = omct_engine_config(config);
-  const ClassicalWashout washout(c.washout, c.dt);
+  const OmctLinearModel linear(c);
   const double g = c.washout.gravity;
   // Tests in the order of `points`.
   std::vector<const OmctTest*> tests;
@@ -106,8 +106,8 @@ std::string write_omct_report(const std::vector<OmctPoint>& points, const Engine
   for (const OmctTest* t : tests) {
     double phase = 0.0;
     for (std::size_t i = 0; i < grid.size(); ++i) {
-      const std::complex<double> H = omct_linear_response(washout, *t, grid[i], options);
-      phase = i == 0 ? omct_model_phase(washout, *t, grid[i], options) : omct_phase_near(H, phase);
+      const std::complex<double> H = linear.response(*t, grid[i], options);
+      phase = i == 0 ? omct_model_phase(linear, *t, grid[i], options) : omct_phase_near(H, phase);
       model_phase[t][grid[i]] = phase;
       model += std::string(t->name) + "," + num(grid[i]) + "," + num(std::abs(H)) + "," + num(phase) + "\n";
     }
@@ -150,7 +150,7 @@ std::string write_omct_report(const std::vector<OmctPoint>& points, const Engine
       write_text(tmp / ("omct_plot_" + name + ".csv"), data);
       std::string mdl;
       for (double w : grid) {
-        const std::complex<double> H = omct_linear_response(washout, *t, w, options);
+        const std::complex<double> H = linear.response(*t, w, options);
         mdl += num(w) + "," + num(std::abs(H)) + "," + num(model_phase[t][w]) + "\n";
       }
       write_text(tmp / ("omct_model_" + name + ".csv"), mdl);

@@ -1,0 +1,249 @@
+// The model-predictive cueing: its configuration errors, that its plan keeps the legs inside
+// their limits by itself, that late, failed and non-finite solves end in a smooth and safe
+// command, that a worker thread gives the same commands as inline solves, and that its
+// unconstrained law is the linear system the OMCT measures.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <random>
+#include <thread>
+
+#include "motioncue/cueing/mpc_cueing.hpp"
+#include "motioncue/tools/omct.hpp"
+#include "support/config_error_support.hpp"
+#include "support/cueing_support.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+EngineConfig mpc_config(bool plant = false) {
+  EngineConfig c = load_engine_config(test::config_dir() / "motioncue_mpc.toml");
+  c.plant_enabled = plant;
+  return c;
+}
+
+// What every command of a run must satisfy: inside the usable stroke, the leg limits, and
+// continuous (velocity changes by at most a_max·dt).
+struct CommandCheck {
+  double lo, hi, vmax, amax, dt;
+  LegState prev;
+  bool first = true;
+  long violations = 0;
+  void operator()(const LegState& c) {
+    for (Eigen::Index k = 0; k < 6; ++k) {
+      const bool ok = std::isfinite(c.length[k]) && c.length[k] >= lo - 1e-12 && c.length[k] <= hi + 1e-12 &&
+                      std::abs(c.velocity[k]) <= vmax * (1 + 1e-9) && std::abs(c.acceleration[k]) <= amax * (1 + 1e-9) &&
+                      (first || std::abs(c.velocity[k] - prev.velocity[k]) <= amax * dt * (1 + 1e-9));
+      violations += !ok;
+    }
+    prev = c;
+    first = false;
+  }
+};
+CommandCheck check_for(const Engine& e) {
+  const auto& lim = e.params().platform.limits;
+  return {e.usable_stroke_min(), e.usable_stroke_max(), lim.leg_velocity_max, lim.leg_acceleration_max, e.dt(), {}};
+}
+
+}  // namespace
+
+TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named with its file, line and key", "[mpc][config]") {
+  const EngineConfig c = mpc_config();
+  REQUIRE(c.cueing == CueingAlgorithm::Mpc);
+  CHECK(c.mpc.horizon_steps() == 200);
+  CHECK(c.cueing_delay_ticks == 5);
+  CHECK(c.washout.p_PoH_P.z() == Approx(1.0));
+  const auto bad = [](const std::string& from, const std::string& to) {
+    return test::load_modified_config("cueing/mpc.toml", from, to, [](const std::filesystem::path& f) {
+      // The cueing file is read through an engine file that names it.
+      const std::filesystem::path e = f.parent_path() / "engine.toml";
+      std::string text = test::read_file(test::config_dir() / "motioncue_mpc.toml");
+      const auto at = [&](const char* key) { return text.find(key); };
+      for (const char* k : {"platform = \"", "vehicle = \"", "servo = \""})
+        text.insert(at(k) + std::string(k).size(), (test::config_dir().string() + "/"));
+      text.replace(text.find("cueing = \"cueing/mpc.toml\""), std::string("cueing = \"cueing/mpc.toml\"").size(),
+                   "cueing = \"" + f.string() + "\"");
+      test::write_file(e, text);
+      (void)load_engine_config(e);
+    });
+  };
+  ConfigError e = bad("step_ms = 10.0", "step_ms = 2.5");
+  CHECK(e.key() == "[mpc] step_ms");
+  CHECK_THAT(e.what(), Catch::Contains("whole number of engine ticks"));
+  e = bad("jerk = [1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3]", "jerk = [1e-4, 0.0, 1e-4, 1e-3, 1e-3, 1e-3]");
+  CHECK(e.key() == "[mpc.weights] jerk");
+  CHECK_THAT(e.what(), Catch::Contains("unique solution"));
+  e = bad("stroke_use_max = 0.72", "stroke_use_max = 1.5");
+  CHECK(e.key() == "[mpc.limits] stroke_use_max");
+  CHECK(e.line() > 0);
+  e = bad("perception = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]", "perception = [1.0, 1.0]");
+  CHECK(e.key() == "[mpc.weights] perception");
+  e = bad("prediction = \"decay\"", "prediction = \"psychic\"");
+  CHECK(e.key() == "[mpc] prediction");
+  e = bad("blocks_steps = [1, 1, 1, 1, 1, 2, 2, 3, 4, 6, 8, 12, 16, 32, 50, 60]", "blocks_steps = [1, 1]");
+  CHECK(e.key() == "[mpc] blocks_steps");
+  CHECK_THAT(e.what(), Catch::Contains("horizon"));
+  e = bad("neutral_velocity = 0.05", "");
+  CHECK_THAT(e.what(), Catch::Contains("neutral_velocity") && Catch::Contains("missing"));
+}
+
+TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc]") {
+  // 8 m/s² forward and 6 m/s² sideways for 6 s: a classical washout at these gains would
+  // run the legs into the guard. The plan stays inside its own stroke (0.72 of each side)
+  // and rates, so the guard never acts.
+  EngineConfig c = mpc_config();
+  Engine e(c);
+  CommandCheck chk = check_for(e);
+  long guard = 0, unplanned = 0;
+  double worst_use = 0.0;
+  const LegVector& L0 = e.platform().neutral_lengths();
+  const auto& lim = c.platform.limits;
+  for (int i = 1; i <= 12000; ++i) {
+    VehicleState v;
+    v.time = i * c.dt;
+    const bool on = v.time > 1.0 && v.time < 7.0;
+    v.a_IVo_V = on ? Vector3(8.0, 6.0, 0.0) : Vector3::Zero();
+    const EngineStatus s = e.step(v);
+    e.solve_cueing();
+    guard += (s.flags & kEngineGuardActive) != 0;
+    if (i > 30) unplanned += (s.flags & kEngineMpcFallback) != 0;
+    chk(e.output().legs_command);
+    const LegState& d = e.output().legs_desired;  // the plan's own legs, before the guard
+    for (Eigen::Index k = 0; k < 6; ++k)
+      worst_use = std::max(worst_use, std::max((d.length[k] - L0[k]) / (lim.leg_length_max - L0[k]),
+                                               (L0[k] - d.length[k]) / (L0[k] - lim.leg_length_min)));
+  }
+  INFO("peak stroke use of the plan " << worst_use << ", guard ticks " << guard << ", unplanned ticks " << unplanned);
+  CHECK(guard == 0);
+  CHECK(chk.violations == 0);
+  CHECK(unplanned == 0);
+  CHECK(worst_use <= c.mpc.stroke_use_max + 0.01);  // the constraints sit at the block ends
+  CHECK(worst_use > 0.5);                          // and the plan does use the stroke
+  CHECK(e.mpc()->stats().failed == 0);
+}
+
+TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command", "[mpc]") {
+  EngineConfig c = mpc_config();
+  Engine e(c);
+  CommandCheck chk = check_for(e);
+  MpcCueing& mpc = *e.mpc();
+  long late = 0, failed = 0, fallback = 0;
+  const auto drive = [&](int from, int to, bool solve) {
+    for (int i = from; i <= to; ++i) {
+      VehicleState v;
+      v.time = i * c.dt;
+      v.a_IVo_V = Vector3(3.0 * std::sin(0.7 * v.time), 2.0 * std::sin(1.3 * v.time), 0.0);
+      v.w_IV_V = Vector3(0.0, 0.0, 0.2 * std::sin(0.9 * v.time));
+      const EngineStatus s = e.step(v);
+      if (solve) e.solve_cueing();
+      late += (s.flags & kEngineMpcLate) != 0;
+      failed += (s.flags & kEngineMpcFailed) != 0;
+      fallback += (s.flags & kEngineMpcFallback) != 0;
+      chk(e.output().legs_command);
+    }
+  };
+  drive(1, 3000, true);
+  CHECK(late + failed == 0);
+  // A stalled solver: no plan for 3 s. Every due plan is late; the last plan runs out after
+  // its 2 s and the head returns to neutral.
+  drive(3001, 6000, false);
+  CHECK(late >= 290);
+  CHECK(fallback > 500);
+  // The solver is back: the late plans (of requests given up) are discarded, new ones used.
+  const long fallback_before = fallback;
+  drive(6001, 7000, true);
+  CHECK(fallback - fallback_before < 40);
+  // A failed solve and a plan with a NaN jerk: refused, flagged, the last plan goes on.
+  mpc.inject_fault(MpcCueing::Fault::Fail);
+  drive(7001, 7100, true);
+  mpc.inject_fault(MpcCueing::Fault::NotFinite);
+  drive(7101, 7200, true);
+  CHECK(failed == 2);
+  CHECK(mpc.stats().failed == 2);
+  drive(7201, 9000, true);
+  INFO(late << " late, " << failed << " failed, " << fallback << " fallback ticks, " << chk.violations << " violations");
+  CHECK(chk.violations == 0);
+  CHECK(e.output().legs_command.length.allFinite());
+}
+
+TEST_CASE("mpc: a worker thread gives the same commands, to the bit, as solving inline", "[mpc]") {
+  // The daemon solves in a worker; replay and the OMCT solve inline. A plan requested at
+  // tick k drives the ticks after k + delay either way, so while no solve is late the two
+  // must agree exactly. (The loop here waits for the worker only to keep it from being late
+  // on a loaded machine; the worker never sees the loop's state but through the requests.)
+  const EngineConfig c = mpc_config();
+  Engine inline_engine(c), threaded(c);
+  std::atomic<bool> stop{false};
+  std::thread worker([&] {
+    while (!stop) {
+      if (!threaded.solve_cueing()) std::this_thread::yield();
+    }
+  });
+  long first_difference = 0;
+  for (int i = 1; i <= 4000 && first_difference == 0; ++i) {
+    VehicleState v;
+    v.time = i * c.dt;
+    v.a_IVo_V = Vector3(4.0 * std::sin(0.5 * v.time), 0.0, 0.5 * std::sin(3.0 * v.time));
+    v.w_IV_V = Vector3(0.0, 0.05 * std::sin(2.0 * v.time), 0.1 * std::sin(0.4 * v.time));
+    inline_engine.step(v);
+    inline_engine.solve_cueing();
+    threaded.step(v);
+    while (threaded.mpc()->solves_done() < threaded.mpc()->requests_posted()) std::this_thread::yield();
+    const auto& a = inline_engine.output().legs_command.length;
+    const auto& b = threaded.output().legs_command.length;
+    if (std::memcmp(a.data(), b.data(), sizeof(double) * 6) != 0) first_difference = i;
+  }
+  stop = true;
+  worker.join();
+  CHECK(first_difference == 0);
+  CHECK(threaded.mpc()->stats().late == 0);
+  CHECK(threaded.mpc()->stats().solves == 400);
+}
+
+TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[mpc][guard]") {
+  EngineConfig c = mpc_config();
+  Engine e(c);
+  CommandCheck chk = check_for(e);
+  std::mt19937_64 rng(1404);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  VehicleState v;
+  for (int i = 1; i <= 6000; ++i) {
+    v.time = i * c.dt;
+    if (i % 150 == 0) v.a_IVo_V = Vector3(25.0 * u(rng), 25.0 * u(rng), 15.0 * u(rng));
+    if (i % 230 == 0) v.w_IV_V = Vector3(2.0 * u(rng), 2.0 * u(rng), 2.0 * u(rng));
+    if (i % 997 == 0) v.a_IVo_V.x() = std::numeric_limits<double>::quiet_NaN();
+    e.step(v);
+    e.solve_cueing();
+    chk(e.output().legs_command);
+    if (i % 997 == 0) v.a_IVo_V.x() = 0.0;
+  }
+  INFO(chk.violations << " violations; MPC failed " << e.mpc()->stats().failed);
+  CHECK(chk.violations == 0);
+}
+
+TEST_CASE("mpc: the unconstrained law is the linear system the OMCT measures (0.5 %, 0.5°)", "[mpc][omct]") {
+  // Where no constraint of the plan is active, the MPC is a linear time-invariant law; its
+  // exact response (OmctLinearModel: the closed loop at the MPC step with the delay, the
+  // fundamental of its 1 kHz output) must be what the OMCT measures. Heave (no tilt, far
+  // from the stroke) at four frequencies, yaw and surge where the stroke is not reached.
+  const EngineConfig c = mpc_config();
+  const OmctLinearModel model(c);
+  const OmctOptions opt = OmctOptions::short_run();
+  int compared = 0;
+  for (const auto& [name, k] : std::vector<std::pair<const char*, int>>{
+           {"heave", 2}, {"heave", 6}, {"heave", 9}, {"heave", 11}, {"yaw", 10}, {"surge", 11}, {"pitch", 11}}) {
+    const OmctTest& t = omct_test(name);
+    const OmctPoint p = run_omct_point(c, t, omct_frequency(k), opt);
+    const std::complex<double> H = model.response(t, p.omega, opt);
+    const double gain = std::abs(std::abs(p.cueing) / std::abs(H) - 1.0), phase = std::abs(std::arg(p.cueing / H)) * 180 / M_PI;
+    INFO(name << " at " << p.omega << " rad/s: measured " << std::abs(p.cueing) << " ∠" << std::arg(p.cueing) * 180 / M_PI
+              << "°, linear law " << std::abs(H) << " ∠" << std::arg(H) * 180 / M_PI << "°; limits "
+              << omct_limit_names(p.cueing_limits));
+    if (p.cueing_limits != kOmctNone) continue;  // a constraint acted: not the linear law
+    ++compared;
+    CHECK(gain < 0.005);
+    CHECK(phase < 0.5);
+  }
+  CHECK(compared >= 5);
+}
