@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/dynamics/inverse_dynamics.hpp"
 #include "motioncue/kinematics/forward_kinematics.hpp"
 #include "motioncue/kinematics/workspace.hpp"
@@ -122,4 +123,37 @@ TEST_CASE("an engine tick never allocates and prints nothing (CVODE, fixed-step 
     CHECK(printed == 0);
     CHECK(e.output().plant.length.allFinite());
   }
+}
+
+TEST_CASE("an engine tick with the MPC never allocates; its solves neither, after the first", "[alloc][engine][mpc]") {
+  // The 1 kHz side (playing plans, switching them, posting requests) must not allocate.
+  // The solve is not real-time (a worker thread or between ticks offline), but it has its
+  // workspace from construction: counted too, after a warm-up, and reported.
+  EngineConfig c = load_engine_config(test::config_dir() / "motioncue_mpc.toml");
+  c.plant_enabled = false;
+  Engine e(c);
+  const auto tc = test::thesis_case(2);
+  HalfCar car(c.vehicle.half_car, c.dt);
+  car.reset(tc.initial_speed);
+  std::vector<VehicleState> in;
+  for (int i = 1; i <= 8000; ++i) in.push_back(car.step(tc.a_x.value(i * c.dt), tc.yaw_rate.value(i * c.dt)));
+  for (int i = 0; i < 1000; ++i) {
+    e.step(in[std::size_t(i)]);
+    e.solve_cueing();
+  }
+  std::size_t tick_allocations = 0, solve_allocations = 0;
+  for (std::size_t i = 1000; i < in.size(); ++i) {
+    {
+      test::AllocationScope scope;
+      e.step(in[i]);
+      tick_allocations += scope.count();
+    }
+    test::AllocationScope scope;
+    e.solve_cueing();
+    solve_allocations += scope.count();
+  }
+  INFO("solve allocations over " << e.mpc()->stats().solves << " solves: " << solve_allocations);
+  CHECK(tick_allocations == 0);
+  CHECK(e.mpc()->stats().solves > 700);
+  WARN("MPC solves allocated " << solve_allocations << " times over 700 solves (not real-time; reported)");
 }

@@ -109,4 +109,36 @@ echo "--- replaying the log of run 1"
 "$build/bin/motioncue" replay --lcm-log "$work/traffic.lcm" --out "$work/replay" --no-figures --quiet | tee "$work/replay.txt"
 grep -q "reproduced (all within 1e-9)" "$work/replay.txt"
 [[ -f "$work/replay/summary.json" ]]
+echo "--- run 3: the MPC cueing (its solves in the daemon's worker thread), then its log replayed"
+# The same client on config/motioncue_mpc.toml; the base parks itself here (startup = "park").
+# The replay solves inline; while no solve was late, it must reproduce every logged command.
+config3="$work/motioncue_mpc.toml"
+sed -e "s#^\(platform\|cueing\|vehicle\|servo\) = \"#\1 = \"$src/config/#" \
+    -e "s|^deadline_misses_to_fault = .*|deadline_misses_to_fault = 2000|" \
+    -e "s|^startup = .*|startup = \"park\"|" "$src/config/motioncue_mpc.toml" >"$config3"
+grep -q '^startup = "park"' "$config3" || { echo "could not set startup in $config3"; exit 1; }
+lcm-logger --lcm-url="$url" -f "$work/traffic3.lcm" >/dev/null 2>&1 &
+logger3=$!
+"$build/bin/motioncued" --config "$config3" --lcm-url "$url" >"$work/daemon3.log" 2>&1 &
+daemon3=$!
+sleep 0.5
+set +e
+"$python" "$src/tests/daemon/case1_client.py" --url "$url" --types "$build/generated/python" --seconds 5 \
+  "${limits[@]}" --sigterm-pid "$daemon3"
+client3=$?
+wait "$daemon3"
+daemon3_rc=$?
+set -e
+sleep 0.3
+kill -INT "$logger3" 2>/dev/null || true
+wait "$logger3" 2>/dev/null || true
+cat "$work/daemon3.log"
+[[ $client3 -eq 0 ]] || { echo "run 3 (MPC): the client's checks failed"; exit 1; }
+[[ $daemon3_rc -eq 0 ]] || { echo "run 3 (MPC): motioncued exited with $daemon3_rc (expected 0)"; exit 1; }
+"$build/bin/motioncue" replay --config "$config3" --lcm-log "$work/traffic3.lcm" --out "$work/replay3" --no-figures --quiet | tee "$work/replay3.txt"
+if ! grep -q "reproduced (all within 1e-9)" "$work/replay3.txt"; then
+  late=$("$python" -c 'import json,sys; print(json.load(open(sys.argv[1])).get("mpc", {}).get("late", "?"))' "$work/replay3/summary.json" 2>/dev/null || echo "?")
+  echo "run 3 (MPC): the replay differs from the daemon's commands (MPC late plans in the daemon's log: see daemon3.log)"
+  exit 1
+fi
 echo "udp integration: ok"
