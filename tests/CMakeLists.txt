@@ -139,8 +139,13 @@ endif()
 
 if(MOTIONCUE_BUILD_BENCHMARKS)
   add_executable(motioncue_bench benchmarks/bench_kinematics.cpp benchmarks/bench_cueing.cpp
-    benchmarks/bench_hydraulics.cpp benchmarks/bench_engine.cpp)
+    benchmarks/bench_hydraulics.cpp benchmarks/bench_engine.cpp benchmarks/bench_mpc.cpp)
   target_link_libraries(motioncue_bench PRIVATE motioncue_test_support motioncue_servo_support)
+  if(TARGET proxsuite::proxsuite)
+    # The MPC's QP solved with proxsuite too: the measurement behind choosing DAQP.
+    target_link_libraries(motioncue_bench PRIVATE proxsuite::proxsuite)
+    target_compile_definitions(motioncue_bench PRIVATE MOTIONCUE_BENCH_PROXSUITE)
+  endif()
   # A smoke run (few samples) keeps the benchmarks building and running in CI; the real
   # measurement is scripts/bench.sh.
   add_test(NAME benchmarks_smoke COMMAND motioncue_bench [benchmark] --benchmark-samples 3 --benchmark-no-analysis)

@@ -109,6 +109,14 @@ class MpcCueing {
   enum class Fault { None, Fail, NotFinite };
   void inject_fault(Fault f) noexcept { fault_ = f; }
 
+  /// The last QP solved, in the solver's scaled variables: min ½xᵀHx + fᵀx subject to
+  /// lo ≤ A x ≤ hi (A row-major, rows × variables). For comparing solvers (the benchmark).
+  struct QpSnapshot {
+    int n = 0, m = 0;
+    std::vector<double> H, f, A, lo, hi;
+  };
+  QpSnapshot last_qp() const;
+
   /// Thread-safe snapshot (the counters are written by both sides; read them when idle
   /// for exact figures).
   MpcStats stats() const;

@@ -60,6 +60,7 @@ MpcCueing::~MpcCueing() = default;
 int MpcCueing::qp_variables() const noexcept { return qp_->variables(); }
 int MpcCueing::qp_rows() const noexcept { return qp_->rows(); }
 MpcCueing::LinearLaw MpcCueing::linear_law() const { return qp_->linear_law(); }
+MpcCueing::QpSnapshot MpcCueing::last_qp() const { return qp_->snapshot(); }
 
 void MpcCueing::reset() noexcept {
   std::fill(std::begin(kin_), std::end(kin_), 0.0);

@@ -51,6 +51,7 @@ class MpcQp {
   /// The vestibular deviation state at rest (f = (0, 0, g)): the engine's states minus this.
   const Eigen::Matrix<double, kNv, 1>& rest_state() const noexcept { return rest_; }
   MpcCueing::LinearLaw linear_law() const;
+  MpcCueing::QpSnapshot snapshot() const { return {nU_, m_, Hs_, f_, A_, bl_, bu_}; }
 
  private:
   struct Knot {
