@@ -59,3 +59,19 @@ TEST_CASE("engine params built in code: a stage's bad field is a ConfigError nam
   }
   CHECK_THROWS_AS(Engine(p), std::invalid_argument);  // ConfigError is an invalid argument
 }
+
+TEST_CASE("config: every shipped engine file loads, and each MPC variant is the MPC", "[config]") {
+  // config/ holds what a user copies; each file must load as shipped.
+  int engines = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::config_dir())) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path());
+    const EngineConfig c = load_engine_config(e.path());
+    ++engines;
+    const bool mpc = e.path().filename().string().rfind("motioncue_mpc", 0) == 0;
+    CHECK((c.cueing == CueingAlgorithm::Mpc) == mpc);
+    if (e.path().filename() == "motioncue_mpc_preview.toml") CHECK(c.mpc.prediction == MpcPrediction::Preview);
+    if (e.path().filename() == "motioncue_mpc_oracle.toml") CHECK(c.mpc.horizon_steps() == 400);
+  }
+  CHECK(engines == 6);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle
+}
