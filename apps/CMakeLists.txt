@@ -4,6 +4,7 @@ add_executable(motioncue_cli
   motioncue/replay_command.cpp
   motioncue/omct_command.cpp
   motioncue/engine_options.cpp
+  motioncue/check_command.cpp
 )
 set_target_properties(motioncue_cli PROPERTIES OUTPUT_NAME motioncue)
 target_link_libraries(motioncue_cli PRIVATE motioncue::motioncue motioncue_daemon CLI11::CLI11 motioncue_warnings)

@@ -66,6 +66,31 @@ else
   say "python client venv: lcm present"
 fi
 
+# ---- the Python package (python/motioncue: sweeps and tuning, docs/sweeps.md) ---------------
+# Dask (LocalCluster and remote schedulers), pyarrow (Parquet tables: Debian 12 has no
+# pyarrow) and Optuna (the tuner), pinned; docs/dependencies.md says why PyPI. The package
+# itself is pure Python in python/: a .pth file makes it importable from the venv (no copy,
+# no console script), so `.venv/bin/python -m motioncue.sweep` runs the working tree's code.
+py_requirements=("dask[distributed]==2026.8.0" "distributed==2026.8.0" "optuna==5.0.0" "pyarrow==26.0.1" "numpy==2.4.6")
+if ! "$venv/bin/python" - "${py_requirements[@]}" <<'PY' 2>/dev/null
+import importlib.metadata as m, re, sys
+for req in sys.argv[1:]:
+    name, version = re.sub(r"\[.*\]", "", req).split("==")
+    if m.version(name) != version:
+        sys.exit(1)
+PY
+then
+  say "installing ${py_requirements[*]} into $venv"
+  "$venv/bin/pip" install -q "${py_requirements[@]}"
+else
+  say "python sweep/tune packages present"
+fi
+site_dir=$("$venv/bin/python" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+if [[ "$(cat "$site_dir/motioncue-python.pth" 2>/dev/null)" != "$here/python" ]]; then
+  say "making $here/python importable from $venv ($site_dir/motioncue-python.pth)"
+  printf '%s\n' "$here/python" > "$site_dir/motioncue-python.pth"
+fi
+
 # ---- PyPI-only C++ packages, into the project's prefix -------------------------------
 # proxsuite (the MPC's QP solver, header-only, BSD-2; docs/cueing.md says why): Debian 12 has
 # no package. Its wheel ships the headers and a CMake config under a cmeel prefix; the build

@@ -15,6 +15,8 @@ void add_platform_commands(CLI::App& app);
 void add_replay_command(CLI::App& app, int& exit_code);
 /// The Objective Motion Cueing Test (omct_command.cpp).
 void add_omct_command(CLI::App& app, int& exit_code);
+/// Loads configurations and builds their engines, reporting every error (check_command.cpp).
+void add_check_command(CLI::App& app, int& exit_code);
 
 /// Resolves --config (empty: the shipped default engine configuration).
 std::string engine_config_path(const std::string& given);

@@ -1,4 +1,4 @@
-// motioncue: the offline tool. Sub-commands: platform (ik, fk, id, workspace), replay, omct.
+// motioncue: the offline tool. Sub-commands: platform (ik, fk, id, workspace), replay, omct, check.
 #include <cstdio>
 #include <exception>
 
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   motioncue::app::add_platform_commands(app);
   motioncue::app::add_replay_command(app, exit_code);
   motioncue::app::add_omct_command(app, exit_code);
+  motioncue::app::add_check_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
