@@ -163,3 +163,16 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
   add_test(NAME example_vendor_loop COMMAND motioncue_example_vendor_loop)
   set_tests_properties(example_vendor_loop PROPERTIES PASS_REGULAR_EXPRESSION "t = 3.000 s")
 endif()
+
+# The Python sweeps and tuner (python/motioncue, issue 19): pytest in the project venv made by
+# scripts/setup.sh, on two 3 s drives (about a minute on 2 cores: three LocalClusters start).
+if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+    add_test(NAME python_sweep_and_tune
+             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_sweep_and_tune PROPERTIES LABELS python TIMEOUT 600
+                         ENVIRONMENT "MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>")
+  else()
+    message(STATUS "no ${PROJECT_SOURCE_DIR}/.venv (scripts/setup.sh makes it): the Python sweep tests are not registered")
+  endif()
+endif()

@@ -303,6 +303,7 @@ class BaseConfig:
     cueing_path: pathlib.Path
     cueing_text: str
     cueing_doc: dict
+    given: str = ""           # the engine file's path as given (the table's label)
 
     @classmethod
     def load(cls, engine_path: str | os.PathLike) -> "BaseConfig":
@@ -326,7 +327,7 @@ class BaseConfig:
             raise OverrideError(f"{engine_path}: [files] cueing = \"{cue}\": cannot read {cp}: {e.strerror}") from None
         except tomllib.TOMLDecodeError as e:
             raise OverrideError(f"{cp}: not TOML: {e}") from None
-        return cls(p, et, ed, cp, ct, cd)
+        return cls(p, et, ed, cp, ct, cd, str(engine_path))
 
     def path_of(self, file: str) -> pathlib.Path:
         return self.engine_path if file == "engine" else self.cueing_path

@@ -329,7 +329,7 @@ def row_of(run: Run, summary: dict) -> dict[str, Any]:
         "run_id": run.run_id,
         "tuning": run.tuning_index,
         "tuning_id": run.tuning.digest(),
-        "config": os.path.relpath(run.tuning.base.engine_path),
+        "config": run.tuning.base.given,
         "drive": run.drive.path,
     }
     row.update(run.tuning.values())
