@@ -611,13 +611,30 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
     n_total = sum(len(v) for v in pending.values())
     n_done = 0
     next_report = 0.0
+    # Finished tasks are held (not released) until the scheduler is asked, in one call per few
+    # seconds, how many workers died under each: a round trip per task would cost throughput.
+    held: list[tuple[Any, str]] = []
+    last_ask = time.perf_counter()
+
+    def ask_deaths(force: bool):
+        nonlocal last_ask
+        if not held or (not force and len(held) < 64 and time.perf_counter() - last_ask < 2.0):
+            return
+        counts = _suspicious_counts(client, [f.key for f, _ in held])
+        for f, what in held:
+            died = counts.get(f.key, 0)
+            if died:
+                deaths.append(f"{what}: its worker died {died} time(s) while running it; rerun on another")
+            f.release()
+        held.clear()
+        last_ask = time.perf_counter()
+
     for f in ac:
         ti = futures.pop(f)
         rs = pending[ti]
         what = f"tuning {ti} ({', '.join(o_.text for o_ in rs[0].tuning.overrides) or 'base'})"
-        died = _suspicious_counts(client, [f.key]).get(f.key, 0)
-        if died:
-            deaths.append(f"{what}: its worker died {died} time(s) while running it; rerun on another")
+        held.append((f, what))
+        ask_deaths(False)
         if f.status == "error":
             exc = f.exception()
             retry = isinstance(exc, ReplayFailed) and exc.retryable
@@ -633,7 +650,6 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
             log(f"FAILED {what}: {exc}")
             continue
         res = f.result()
-        f.release()
         for r, s in zip(rs, res["summaries"]):
             row = row_of(r, s)
             done[r.run_id] = row
@@ -643,6 +659,7 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
         if n_done / max(1, n_total) >= next_report or n_done == n_total:
             log(f"{n_done}/{n_total} runs done ({time.perf_counter() - t0:.1f} s)")
             next_report += 0.1
+    ask_deaths(True)
     rows = [done[r.run_id] for r in runs if r.run_id in done]
     return Outcome(rows, n_done, skipped, failed, deaths, retried, time.perf_counter() - t0)
 
