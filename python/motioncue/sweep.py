@@ -624,7 +624,7 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
         for f, what in held:
             died = counts.get(f.key, 0)
             if died:
-                deaths.append(f"{what}: its worker died {died} time(s) while running it; rerun on another")
+                deaths.append(f"{what}: the worker it was running or queued on died ({died} time(s)); rerun elsewhere")
             f.release()
         held.clear()
         last_ask = time.perf_counter()
@@ -633,8 +633,6 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
         ti = futures.pop(f)
         rs = pending[ti]
         what = f"tuning {ti} ({', '.join(o_.text for o_ in rs[0].tuning.overrides) or 'base'})"
-        held.append((f, what))
-        ask_deaths(False)
         if f.status == "error":
             exc = f.exception()
             retry = isinstance(exc, ReplayFailed) and exc.retryable
@@ -644,12 +642,16 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
                 retried.append(f"{what}: {exc}; attempt {attempts[ti] + 1}")
                 log(f"retrying {what}: {exc}")
                 ac.add(submit(ti))
-                continue
-            for r in rs:
-                failed.append((r, f"{type(exc).__name__}: {exc}"))
-            log(f"FAILED {what}: {exc}")
+            else:
+                for r in rs:
+                    failed.append((r, f"{type(exc).__name__}: {exc}"))
+                log(f"FAILED {what}: {exc}")
+            held.append((f, what))
+            ask_deaths(False)
             continue
         res = f.result()
+        held.append((f, what))
+        ask_deaths(False)
         for r, s in zip(rs, res["summaries"]):
             row = row_of(r, s)
             done[r.run_id] = row

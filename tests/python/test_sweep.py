@@ -198,7 +198,9 @@ exec "{motioncue}" "$@"
                       client=client)
     assert not flag.exists()
     assert out.ran == 3 and not out.failed
-    assert len(out.worker_deaths) == 1 and "worker died" in out.worker_deaths[0]
+    # the run that was running, and one queued behind it on the same worker, if any
+    assert 1 <= len(out.worker_deaths) <= 2 and all("worker it was running or queued on died" in d
+                                                    for d in out.worker_deaths)
     # the rerun's row is the run's: the same as without the death
     ok = sweep.sweep(tunings, drives, tmp_path / "t", sweep.Options(motioncue=motioncue, plant="off"), client=client)
     assert (tmp_path / "s" / "runs.csv").read_text() == (tmp_path / "t" / "runs.csv").read_text()
