@@ -95,7 +95,22 @@ daqp_src="$here/.deps/daqp-$daqp_version/csrc"
 if [[ ! -f "$daqp_src/src/daqp.c" ]]; then
   say "fetching the DAQP $daqp_version sources (PyPI sdist) into $here/.deps"
   mkdir -p "$here/.deps"
-  "$venv/bin/pip" download -q --no-binary :all: --no-deps -d "$here/.deps" "daqp==$daqp_version"
+  # The sdist itself, from PyPI's simple index, checked against this SHA-256: `pip download
+  # --no-binary` would first build the package's build requirements (Cython) from source,
+  # minutes of CPU for a tarball.
+  "$venv/bin/python" - "$daqp_version" "$here/.deps" <<'PY'
+import hashlib, pathlib, re, sys, urllib.request
+version, dest = sys.argv[1], pathlib.Path(sys.argv[2])
+sha256 = "2f27baf18d2acca14186498e651b34e0bed455627e777d3fd8ba655e7e40f920"  # daqp-0.11.0.tar.gz
+index = urllib.request.urlopen("https://pypi.org/simple/daqp/", timeout=60).read().decode()
+m = re.search(r'href="([^"#]*/daqp-' + re.escape(version) + r'\.tar\.gz)#sha256=([0-9a-f]{64})"', index)
+if not m:
+    sys.exit(f"daqp {version}: no source distribution on https://pypi.org/simple/daqp/")
+data = urllib.request.urlopen(m.group(1), timeout=120).read()
+if hashlib.sha256(data).hexdigest() != sha256:
+    sys.exit(f"daqp {version}: the sdist's SHA-256 is not the pinned {sha256}")
+(dest / f"daqp-{version}.tar.gz").write_bytes(data)
+PY
   tar -xzf "$here/.deps/daqp-$daqp_version.tar.gz" -C "$here/.deps"
 else
   say "DAQP $daqp_version sources present"
