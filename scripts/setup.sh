@@ -69,8 +69,9 @@ fi
 # ---- the Python package (python/motioncue: sweeps and tuning, docs/sweeps.md) ---------------
 # Dask (LocalCluster and remote schedulers), pyarrow (Parquet tables: Debian 12 has no
 # pyarrow), Optuna (the tuner) and pytest (their tests, tests/python), pinned; docs/sweeps.md
-# says why PyPI (one consistent set in the venv beside pyarrow). The package itself is pure Python in python/: a .pth file makes it importable from the venv (no copy,
-# no console script), so `.venv/bin/python -m motioncue.sweep` runs the working tree's code.
+# says why PyPI (one consistent set in the venv beside pyarrow). The package itself is pure
+# Python in python/: a .pth file makes it importable from the venv (no copy, no console
+# script), so `.venv/bin/python -m motioncue.sweep` runs the working tree's code.
 py_requirements=("dask[distributed]==2026.8.0" "distributed==2026.8.0" "optuna==5.0.0" "pyarrow==26.0.1" "numpy==2.4.6" "pytest==9.2.0")
 if ! "$venv/bin/python" - "${py_requirements[@]}" <<'PY' 2>/dev/null
 import importlib.metadata as m, re, sys
