@@ -313,6 +313,7 @@ def tune(a, log: Callable[[str], None]) -> int:
                     if feasible and res.mean_index < best_val:
                         best_idx, best_val = len(trials), res.mean_index
                 trials.append(row)
+            sw.write_csv(out / "trials.csv", trials)  # after every round: an interrupted search keeps its trials
             log(f"{len(trials)}/{a.trials} evaluations, best feasible mean error index "
                 f"{best_val:.4f} ({time.perf_counter() - t_search:.0f} s)")
         search_s = time.perf_counter() - t_search
