@@ -272,9 +272,11 @@ class ReplayFailed(RuntimeError):
         self.retryable = retryable
 
 
-def replay_command(motioncue: str, engine: str | os.PathLike, drives: Sequence[Drive], out: str | os.PathLike,
-                   o: Options, jobs: int = 1) -> list[str]:
-    cmd = [motioncue, "replay", "--config", str(engine)]
+def replay_command(motioncue: str, engines: Sequence[str | os.PathLike], drives: Sequence[Drive],
+                   out: str | os.PathLike, o: Options, jobs: int = 1) -> list[str]:
+    cmd = [motioncue, "replay"]
+    for e in engines:
+        cmd += ["--config", str(e)]
     for d in drives:
         cmd += [f"--{d.kind}", d.abspath]
     cmd += ["--out", str(out), "--no-figures", "--quiet", "--jobs", str(jobs), "--decimate", str(o.decimate)]
@@ -283,37 +285,44 @@ def replay_command(motioncue: str, engine: str | os.PathLike, drives: Sequence[D
     return cmd
 
 
-def read_summaries(out: pathlib.Path, drives: Sequence[Drive]) -> list[dict]:
-    """The summary.json of each drive of one configuration's replay into `out`."""
-    if len(drives) == 1:
-        return [json.loads((out / "summary.json").read_text())]
-    by_input = {}
-    for f in out.glob("*/summary.json"):
+def read_summaries(out: pathlib.Path, engines: Sequence[pathlib.Path], drives: Sequence[Drive]) -> list[list[dict]]:
+    """The summary.json of every (engine, drive) of one replay into `out`, found by the
+    configuration and input each names (whatever folders the replay chose)."""
+    found = {}
+    for f in out.rglob("summary.json"):
         s = json.loads(f.read_text())
-        by_input[str(pathlib.Path(s.get("input", "")).resolve())] = s
-    missing = [d.path for d in drives if d.abspath not in by_input]
-    if missing:
-        raise ReplayFailed(f"no summary.json for {', '.join(missing)} in {out}", retryable=False)
-    return [by_input[d.abspath] for d in drives]
+        found[(str(pathlib.Path(s.get("config", "")).resolve()), str(pathlib.Path(s.get("input", "")).resolve()))] = s
+    result = []
+    for e in engines:
+        row = []
+        for d in drives:
+            s = found.get((str(pathlib.Path(e).resolve()), d.abspath))
+            if s is None:
+                raise ReplayFailed(f"no summary.json for {d.path} in {out}", retryable=False)
+            row.append(s)
+        result.append(row)
+    return result
 
 
-def replay_task(t: ov.Tuning, drives: Sequence[Drive], o: Options, keep: str | None = None) -> dict:
-    """Replays one tuning on drives (one `motioncue replay`, one engine at a time) in a private
-    temporary folder; returns {'summaries': [...], 'worker': ..., 'seconds': ...}."""
+def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Options,
+                keep: Sequence[str] | None = None) -> dict:
+    """Replays tunings on drives (one `motioncue replay`, one engine at a time) in a private
+    temporary folder; returns {'summaries': [[per drive] per tuning], 'worker': ..., 'seconds': ...}."""
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="motioncue-sweep-") as tmp:
-        engine = ov.write_tuning(t, tmp)
+        engines = [ov.write_tuning(t, pathlib.Path(tmp) / f"t{k}") for k, t in enumerate(tunings)]
         out = pathlib.Path(tmp) / "report"
-        r = subprocess.run(replay_command(o.motioncue, engine, drives, out, o), capture_output=True, text=True)
+        r = subprocess.run(replay_command(o.motioncue, engines, drives, out, o), capture_output=True, text=True)
         if r.returncode != 0:
             why = f"killed by signal {-r.returncode}" if r.returncode < 0 else f"exit {r.returncode}"
             raise ReplayFailed(f"motioncue replay {why}: {r.stderr.strip()[-2000:]}", retryable=r.returncode < 0)
-        summaries = read_summaries(out, drives)
-        if keep:
-            dest = pathlib.Path(keep)
+        summaries = read_summaries(out, engines, drives)
+        for k, dest in enumerate(keep or []):
+            dest = pathlib.Path(dest)
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.rmtree(dest, ignore_errors=True)
-            shutil.copytree(tmp, dest)
+            shutil.copytree(engines[k].parent, dest)
+            shutil.copytree(out, dest / "report", dirs_exist_ok=True)
     try:
         from distributed import get_worker
         worker = get_worker().address
@@ -577,38 +586,48 @@ class Outcome:
 
 def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | None = None,
             on_row: Callable[[dict], None] | None = None, log: Callable[[str], None] | None = None,
-            keep_dir: pathlib.Path | None = None) -> Outcome:
-    """Runs what is not in `done` (run_id -> row) on the client's cluster: one task per tuning
-    with its pending drives. Returns the rows of every run of `runs`, ordered as `runs`."""
+            keep_dir: pathlib.Path | None = None, tunings_per_task: int = 1) -> Outcome:
+    """Runs what is not in `done` (run_id -> row) on the client's cluster: one task per
+    `tunings_per_task` tunings (with the same pending drives), one replay each. Returns the
+    rows of every run of `runs`, ordered as `runs`."""
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
     log = log or (lambda s: None)
     done = dict(done or {})
     t0 = time.perf_counter()
-    pending: dict[int, list[Run]] = {}
+    by_tuning: dict[int, list[Run]] = {}
     skipped = 0
     for r in runs:
         if r.run_id in done:
             skipped += 1
         else:
-            pending.setdefault(r.tuning_index, []).append(r)
+            by_tuning.setdefault(r.tuning_index, []).append(r)
+    # tasks: tunings with the same pending drives, tunings_per_task at a time
+    same: dict[tuple, list[int]] = {}
+    for ti, rs in by_tuning.items():
+        same.setdefault(tuple(r.drive_index for r in rs), []).append(ti)
+    pending: dict[int, list[list[Run]]] = {}
+    for tis in same.values():
+        for lo in range(0, len(tis), max(1, tunings_per_task)):
+            pending[len(pending)] = [by_tuning[ti] for ti in tis[lo:lo + max(1, tunings_per_task)]]
     futures = {}
     attempts: dict[int, int] = {}
 
-    def submit(ti: int):
-        rs = pending[ti]
-        keep = str(keep_dir / rs[0].tuning.digest()) if keep_dir else None
-        attempts[ti] = attempts.get(ti, 0) + 1
-        f = client.submit(replay_task, rs[0].tuning, [r.drive for r in rs], o, keep,
-                          key=f"motioncue-replay-{rs[0].tuning.digest()}-{attempts[ti]}-{rs[0].run_id}", pure=False)
-        futures[f] = ti
+    def submit(task: int):
+        group = pending[task]
+        keep = [str(keep_dir / rs[0].tuning.digest()) for rs in group] if keep_dir else None
+        attempts[task] = attempts.get(task, 0) + 1
+        first = group[0][0]
+        f = client.submit(replay_task, [rs[0].tuning for rs in group], [r.drive for r in group[0]], o, keep,
+                          key=f"motioncue-replay-{first.tuning.digest()}-{attempts[task]}-{first.run_id}", pure=False)
+        futures[f] = task
         return f
 
-    ac = as_completed([submit(ti) for ti in pending])
+    ac = as_completed([submit(task) for task in pending])
     failed: list[tuple[Run, str]] = []
     deaths: list[str] = []
     retried: list[str] = []
-    n_total = sum(len(v) for v in pending.values())
+    n_total = sum(len(rs) for group in pending.values() for rs in group)
     n_done = 0
     next_report = 0.0
     # Finished tasks are held (not released) until the scheduler is asked, in one call per few
@@ -630,21 +649,23 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
         last_ask = time.perf_counter()
 
     for f in ac:
-        ti = futures.pop(f)
-        rs = pending[ti]
-        what = f"tuning {ti} ({', '.join(o_.text for o_ in rs[0].tuning.overrides) or 'base'})"
+        task = futures.pop(f)
+        group = pending[task]
+        what = "; ".join(f"tuning {rs[0].tuning_index} ({', '.join(o_.text for o_ in rs[0].tuning.overrides) or 'base'})"
+                         for rs in group)
         if f.status == "error":
             exc = f.exception()
             retry = isinstance(exc, ReplayFailed) and exc.retryable
             if isinstance(exc, KilledWorker):
                 deaths.append(f"{what}: gave up after its workers died: {exc}")
-            if retry and attempts[ti] <= o.retries:
-                retried.append(f"{what}: {exc}; attempt {attempts[ti] + 1}")
+            if retry and attempts[task] <= o.retries:
+                retried.append(f"{what}: {exc}; attempt {attempts[task] + 1}")
                 log(f"retrying {what}: {exc}")
-                ac.add(submit(ti))
+                ac.add(submit(task))
             else:
-                for r in rs:
-                    failed.append((r, f"{type(exc).__name__}: {exc}"))
+                for rs in group:
+                    for r in rs:
+                        failed.append((r, f"{type(exc).__name__}: {exc}"))
                 log(f"FAILED {what}: {exc}")
             held.append((f, what))
             ask_deaths(False)
@@ -652,12 +673,13 @@ def execute(runs: Sequence[Run], o: Options, client, done: dict[str, dict] | Non
         res = f.result()
         held.append((f, what))
         ask_deaths(False)
-        for r, s in zip(rs, res["summaries"]):
-            row = row_of(r, s)
-            done[r.run_id] = row
-            if on_row:
-                on_row(row)
-        n_done += len(rs)
+        for rs, summaries in zip(group, res["summaries"]):
+            for r, s in zip(rs, summaries):
+                row = row_of(r, s)
+                done[r.run_id] = row
+                if on_row:
+                    on_row(row)
+            n_done += len(rs)
         if n_done / max(1, n_total) >= next_report or n_done == n_total:
             log(f"{n_done}/{n_total} runs done ({time.perf_counter() - t0:.1f} s)")
             next_report += 0.1
@@ -676,7 +698,8 @@ def validate(tunings: Sequence[ov.Tuning], motioncue: str) -> None:
 
 def sweep(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], out: str | os.PathLike, o: Options | None = None,
           client=None, scheduler: str | None = None, workers: int | None = None, title: str = "sweep",
-          log: Callable[[str], None] | None = None, keep_reports: bool = False) -> Outcome:
+          log: Callable[[str], None] | None = None, keep_reports: bool = False,
+          tunings_per_task: int = 1) -> Outcome:
     """The Python API: validates, runs what OUT's table does not hold yet, writes OUT/runs.csv,
     runs.parquet, tunings.csv and pareto.png. Raises OverrideError (nothing ran) on bad input."""
     o = o or Options()
@@ -691,7 +714,7 @@ def sweep(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], out: str | os.P
         client, own = make_client(scheduler, workers)
     try:
         outcome = execute(runs, o, client, journal.rows, on_row=journal.add, log=log,
-                          keep_dir=(out / "reports") if keep_reports else None)
+                          keep_dir=(out / "reports") if keep_reports else None, tunings_per_task=tunings_per_task)
     finally:
         journal.close()
         if own is not None:
@@ -756,12 +779,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--motioncue", default=DEFAULT_MOTIONCUE, help="the motioncue program (same path on every worker)")
     p.add_argument("--decimate", type=int, default=DEFAULT_DECIMATE, help="replay --decimate (the time series is not kept)")
     p.add_argument("--retries", type=int, default=2, help="extra attempts of a run whose worker died or replay was killed")
+    p.add_argument("--tunings-per-task", type=int, default=1,
+                   help="tunings replayed by one task, one process (default 1; more: less start-up per run)")
     p.add_argument("--keep-reports", action="store_true", help="keep each tuning's files and reports in OUT/reports/")
     p.add_argument("--check", action="store_true", help="validate the tunings and print the plan; run nothing")
     a = p.parse_args(argv)
     try:
         if a.workers is not None and a.workers < 1:
             raise ov.OverrideError(f"--workers {a.workers}: need at least 1")
+        if a.tunings_per_task < 1:
+            raise ov.OverrideError(f"--tunings-per-task {a.tunings_per_task}: need at least 1")
         if a.decimate < 1:
             raise ov.OverrideError(f"--decimate {a.decimate}: need at least 1")
         tunings = build_tunings(a)
@@ -775,7 +802,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{len(tunings)} tunings x {len(drives)} drives = {len(runs)} runs; every tuning loads")
             return 0
         outcome = sweep(tunings, drives, a.out, o, scheduler=a.scheduler, workers=a.workers,
-                        title=pathlib.Path(a.out).name)
+                        title=pathlib.Path(a.out).name, keep_reports=a.keep_reports,
+                        tunings_per_task=a.tunings_per_task)
     except ov.OverrideError as e:
         print(f"motioncue.sweep: error: {e}", file=sys.stderr)
         return 2

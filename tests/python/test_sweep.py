@@ -146,6 +146,10 @@ def test_table_equals_single_process_replays_bit_for_bit(motioncue, client, tmp_
                     compared += 1
             assert float(row["peak_stroke_use"]) == max(summary["peak_stroke_use_per_leg"])
     assert compared > 100
+    # two tunings per task (one replay of both): the same table
+    again = sweep.sweep(tunings, drives, tmp_path / "s2", o, client=client, tunings_per_task=2)
+    assert again.ran == 4
+    assert (tmp_path / "s2" / "runs.csv").read_text() == (tmp_path / "s" / "runs.csv").read_text()
     # the per-tuning table and the plot
     with open(tmp_path / "s" / "tunings.csv", newline="") as f:
         t = list(csv.DictReader(f))
