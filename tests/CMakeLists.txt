@@ -34,6 +34,8 @@ if(MOTIONCUE_BUILD_TESTS)
     vehicle/test_head_motion.cpp
     vehicle/test_specific_force.cpp
     vehicle/test_angular_acceleration.cpp
+    vehicle/test_input_conditioning.cpp
+    config/test_vehicle_csv.cpp
     perception/test_vestibular.cpp
     engine/test_workspace_guard.cpp
     engine/test_engine.cpp

@@ -40,7 +40,9 @@ report::ReplayInput input_for(const std::string& kind, const std::string& path, 
     in.name = s.name;
     in.states = scenario_vehicle_states(s, c.vehicle.half_car, c.dt);
   } else {
-    in.states = load_vehicle_csv(path, c.dt);
+    std::vector<std::string> warnings;
+    in.states = load_vehicle_csv(path, c.dt, VehicleCsvOptions{c.washout.gravity, c.input.max_sample_gap}, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "motioncue: warning: %s\n", w.c_str());
   }
   return in;
 }

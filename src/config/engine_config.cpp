@@ -1,6 +1,7 @@
 #include "motioncue/config/engine_config.hpp"
 
 #include <cmath>
+#include <tuple>
 
 #include "motioncue/config/config_paths.hpp"
 #include "readers.hpp"
@@ -15,7 +16,7 @@ namespace io {
 
 EngineConfig read_engine(const TomlFile& f) {
   f.root({});
-  f.allow_tables({"files", "engine", "cueing", "guard", "twin", "daemon"});  // [daemon]: the daemon's own (daemon_config.hpp)
+  f.allow_tables({"files", "engine", "cueing", "input_conditioning", "guard", "twin", "daemon"});  // [daemon]: the daemon's own (daemon_config.hpp)
   EngineConfig c;
   c.file = f.path();
   const fs::path dir = f.directory();
@@ -65,6 +66,36 @@ EngineConfig read_engine(const TomlFile& f) {
         s.optional_number("tracking_frequency_radps", Range::positive()).value_or(c.guard.tracking_frequency);
     c.guard.approach_frequency =
         s.optional_number("approach_frequency_radps", Range::positive()).value_or(c.guard.approach_frequency);
+  }
+  {
+    // [input_conditioning]: what of the vehicle's signal reaches the cueing (defaults: the
+    // shipped platform's, input_conditioning_params.hpp).
+    auto s = f.section("input_conditioning", {"fade_in_s", "force_lowpass_order", "force_cutoff_Hz", "rate_lowpass_order",
+                                              "rate_cutoff_Hz", "force_spike_rate_mps3", "rate_spike_rate_radps2",
+                                              "spike_hold_s", "max_sample_gap_s"},
+                       false);
+    InputConditioningParams& p = c.input;
+    p.fade_in = s.optional_number("fade_in_s", Range::non_negative()).value_or(p.fade_in);
+    for (auto [set, key_order, key_cutoff] :
+         {std::tuple{&p.specific_force, "force_lowpass_order", "force_cutoff_Hz"},
+          std::tuple{&p.angular_rate, "rate_lowpass_order", "rate_cutoff_Hz"}}) {
+      if (auto o = s.optional_integers(key_order, 0, 2)) {
+        if (o->size() != 3)
+          s.fail(key_order, "has " + std::to_string(o->size()) + " values; give three orders (x, y, z), each 0, 1 or 2");
+        for (std::size_t k = 0; k < 3; ++k) (*set)[k].order = int((*o)[k]);
+      }
+      if (auto w = s.optional_vec3(key_cutoff, Range::positive()))
+        for (std::size_t k = 0; k < 3; ++k) (*set)[k].cutoff_hz = (*w)[Eigen::Index(k)];
+    }
+    f.bind("force_cutoff", "input_conditioning", "force_cutoff_Hz");
+    f.bind("rate_cutoff", "input_conditioning", "rate_cutoff_Hz");
+    f.bind("force_lowpass_order", "input_conditioning", "force_lowpass_order");
+    f.bind("rate_lowpass_order", "input_conditioning", "rate_lowpass_order");
+    p.force_spike_rate = s.optional_number("force_spike_rate_mps3", Range::non_negative()).value_or(p.force_spike_rate);
+    p.rate_spike_rate = s.optional_number("rate_spike_rate_radps2", Range::non_negative()).value_or(p.rate_spike_rate);
+    p.spike_hold = s.optional_number("spike_hold_s", Range::positive()).value_or(p.spike_hold);
+    p.max_sample_gap = s.optional_number("max_sample_gap_s", Range::positive()).value_or(p.max_sample_gap);
+    if (auto e = InputConditioningParams::validate(p, c.dt)) f.fail_field(*e);
   }
   // Each named file parsed once: the platform file gives the platform and the actuators.
   {

@@ -2,9 +2,11 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "motioncue/config/csv_table.hpp"
+#include "motioncue/vehicle/specific_force.hpp"
 #include "toml_reader.hpp"
 
 namespace motioncue {
@@ -71,13 +73,41 @@ Scenario load_scenario(const std::filesystem::path& file) {
   return s;
 }
 
-std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt) {
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+}  // namespace
+
+std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt, const VehicleCsvOptions& options,
+                                           std::vector<std::string>* warnings) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file.string(), 0, "", "cannot open the file");
   const CsvTable t = CsvTable::read(in, file.string());
   if (t.rows() < 2) throw ConfigError(file.string(), 0, "", "needs at least two data rows (found " + std::to_string(t.rows()) + ")");
   const int ct = t.require("time_s");
-  const int ca[3] = {t.require("ax_mps2"), t.require("ay_mps2"), t.require("az_mps2")};
+  // The linear motion: CG acceleration (gravity excluded) or specific force (gravity
+  // included, as an IMU reads it), exactly one of the two.
+  const char* const acc_names[3] = {"ax_mps2", "ay_mps2", "az_mps2"};
+  const char* const sf_names[3] = {"fx_mps2", "fy_mps2", "fz_mps2"};
+  int acc_given = -1, sf_given = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (acc_given < 0 && t.find(acc_names[k]) >= 0) acc_given = k;
+    if (sf_given < 0 && t.find(sf_names[k]) >= 0) sf_given = k;
+  }
+  if (acc_given >= 0 && sf_given >= 0)
+    throw ConfigError(file.string(), 1, std::string(acc_names[acc_given]) + ", " + sf_names[sf_given],
+                      "both acceleration (ax_mps2, ay_mps2, az_mps2: gravity excluded) and specific force (fx_mps2, "
+                      "fy_mps2, fz_mps2: gravity included, as an IMU reads it) columns; give exactly one of the two sets");
+  if (acc_given < 0 && sf_given < 0)
+    throw ConfigError(file.string(), 1, "ax_mps2",
+                      "missing column; give the CG's acceleration ax_mps2, ay_mps2, az_mps2 (gravity excluded) or its "
+                      "specific force fx_mps2, fy_mps2, fz_mps2 (gravity included, as an IMU reads it)");
+  const bool specific_force = sf_given >= 0;
+  const char* const* lin_names = specific_force ? sf_names : acc_names;
+  const int ca[3] = {t.require(lin_names[0]), t.require(lin_names[1]), t.require(lin_names[2])};
   const int cw[3] = {t.require("wx_radps"), t.require("wy_radps"), t.require("wz_radps")};
   const int cd[3] = {t.find("dwx_radps2"), t.find("dwy_radps2"), t.find("dwz_radps2")};
   const int n_dw = (cd[0] >= 0) + (cd[1] >= 0) + (cd[2] >= 0);
@@ -89,8 +119,9 @@ std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, do
   for (std::size_t r = 0; r < t.rows(); ++r) {
     VehicleState& v = samples[r];
     v.time = t.number(r, ct);
+    Vector3 lin;
     for (int k = 0; k < 3; ++k) {
-      v.a_IVo_V[k] = t.number(r, ca[k]);
+      lin[k] = t.number(r, ca[k]);
       v.w_IV_V[k] = t.number(r, cw[k]);
       if (n_dw == 3) v.dw_IV_V[k] = t.number(r, cd[k]);
     }
@@ -98,11 +129,40 @@ std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, do
     if (croll >= 0) v.roll = t.number(r, croll);
     if (cpitch >= 0) v.pitch = t.number(r, cpitch);
     if (cspeed >= 0) v.speed = t.number(r, cspeed);
-    if (r > 0 && !(v.time > samples[r - 1].time))
+    v.a_IVo_V = specific_force ? acceleration_from_specific_force(lin, v.roll, v.pitch, options.gravity) : lin;
+    if (r == 0) continue;
+    // Time stamps: any intervals, but strictly increasing and no gap the interpolation
+    // would bridge with an invented motion.
+    const double prev = samples[r - 1].time;
+    const std::string where = " (line " + std::to_string(t.line_of(r - 1)) + ")";
+    if (v.time == prev)
       throw ConfigError(file.string(), t.line_of(r), "time_s",
-                        "row " + std::to_string(r + 1) + ": time " + std::to_string(v.time) +
-                            " s is not after the previous row's " + std::to_string(samples[r - 1].time) +
-                            " s; time must increase strictly");
+                        "duplicate time stamp " + num(v.time) + " s, the same as the row before" + where +
+                            "; time must increase strictly");
+    if (v.time < prev)
+      throw ConfigError(file.string(), t.line_of(r), "time_s",
+                        "time goes backwards: " + num(v.time) + " s after " + num(prev) + " s" + where +
+                            "; time must increase strictly (a recording of two sessions? replay each alone)");
+    if (v.time - prev > options.max_sample_gap)
+      throw ConfigError(file.string(), t.line_of(r), "time_s",
+                        "a gap of " + num(v.time - prev) + " s after " + num(prev) + " s" + where + "; at most " +
+                            num(options.max_sample_gap) +
+                            " s between samples (the engine file's [input_conditioning] max_sample_gap_s)");
+  }
+  // Acceleration columns carrying gravity: an IMU's specific force given as acceleration
+  // would be cued as a sustained 1 g heave.
+  if (!specific_force && warnings) {
+    double sum = 0.0;
+    int n = 0;
+    for (const VehicleState& v : samples)
+      if (v.time <= samples.front().time + 2.0) sum += v.a_IVo_V.z(), ++n;
+    const double mean = sum / n;
+    if (std::abs(mean - options.gravity) <= 0.1 * options.gravity)
+      warnings->push_back(file.string() + ": az_mps2 averages " + num(mean) + " m/s² over the first " +
+                          num(std::min(2.0, samples.back().time - samples.front().time)) +
+                          " s, within 10 % of g: this looks like specific force (gravity included, as an IMU reads "
+                          "it), which would be cued as a sustained 1 g heave; if it is, name the columns fx_mps2, "
+                          "fy_mps2, fz_mps2");
   }
   // Linear interpolation at t0 + k·dt.
   std::vector<VehicleState> out;

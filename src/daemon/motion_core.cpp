@@ -87,19 +87,13 @@ EngineStatus MotionCore::step(BaseState state, double cue_gain, const VehicleSta
   if (have_sample) angular_acceleration_.update(sample);
   switch (state) {
     case BaseState::Engaged: {
-      // Blend the held sample with rest by the cue gain.
-      VehicleState v;
-      const double g = have_sample ? std::clamp(cue_gain, 0.0, 1.0) : 0.0;
-      v.time = have_sample ? sample.time : 0.0;
-      v.a_IVo_V = g * sample.a_IVo_V;
-      v.w_IV_V = g * sample.w_IV_V;
-      v.dw_IV_V = g * angular_acceleration_.value();
+      // The held sample with the cue gain: the engine's conditioning blends it with rest,
+      // f = (0, 0, g), ω = 0 (a fade never drops the driver by 1 g).
+      if (!have_sample) return engine_.step(VehicleState{}, 0.0);
+      VehicleState v = sample;
+      v.dw_IV_V = angular_acceleration_.value();
       v.has_angular_acceleration = true;
-      v.roll = g * sample.roll;
-      v.pitch = g * sample.pitch;
-      v.speed = sample.speed;
-      if (!have_sample) v = VehicleState{};
-      return engine_.step(v);
+      return engine_.step(v, cue_gain);
     }
     case BaseState::Engaging:
     case BaseState::Parking:

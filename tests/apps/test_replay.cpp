@@ -186,7 +186,7 @@ TEST_CASE("replay: bad input gets one clear message, a non-zero exit and no resu
   };
   const std::string hdr = "time_s,ax_mps2,ay_mps2,az_mps2,wx_radps,wy_radps,wz_radps\n";
   expect_failure("time_s,ax_mps2,ay_mps2,az_mps2,wx_radps,wy_radps\n0,0,0,0,0,0\n1,0,0,0,0,0\n", ".csv", {"wz_radps", "missing column"});
-  expect_failure(hdr + "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n0.5,0,0,0,0,0,0\n", ".csv", {"time_s", ":4", "increase"});
+  expect_failure(hdr + "0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.05,0,0,0,0,0,0\n", ".csv", {"time_s", ":4", "backwards", "increase"});
   expect_failure(hdr + "0,0,0,0,0,0,0\n1,nan,0,0,0,0,0\n", ".csv", {"ax_mps2", "row 2", "finite"});
   expect_failure("", ".csv", {"empty"});
   expect_failure(hdr + "0,0,0,0,0,0,0\n1,0,0,0,0,0\n", ".csv", {"cells"});
@@ -305,4 +305,104 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
                                 dir.path);
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--out") && Catch::Contains("is a file"));
+}
+
+namespace {
+double max_of_json_array(const std::string& json, const std::string& key) {
+  const auto p = json.find("\"" + key + "\":");
+  REQUIRE(p != std::string::npos);
+  std::istringstream in(json.substr(json.find('[', p) + 1, json.find(']', p) - json.find('[', p) - 1));
+  double m = -1e300;
+  for (std::string cell; std::getline(in, cell, ',');) m = std::max(m, std::stod(cell));
+  return m;
+}
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto p = text.find(from);
+  REQUIRE(p != std::string::npos);
+  return text.replace(p, from.size(), to);
+}
+std::string drive(const char* name) { return "'" + (test::config_dir() / "drives" / name).string() + "'"; }
+}  // namespace
+
+TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1, its spikes held", "[replay][imu]") {
+  test::TempDir dir;
+  // Without the input conditioning (the state before it): the mid-drive start is a step of
+  // about the legs' acceleration limit on tick 1, the spikes and the vibration reach the legs.
+  std::string off = test::shipped_engine_text();
+  off = replaced(off, "fade_in_s = 1.0", "fade_in_s = 0.0");
+  off = replaced(off, "force_lowpass_order = [2, 2, 2]", "force_lowpass_order = [0, 0, 0]");
+  off = replaced(off, "rate_lowpass_order = [2, 2, 2]", "rate_lowpass_order = [0, 0, 0]");
+  off = replaced(off, "force_spike_rate_mps3 = 400.0", "force_spike_rate_mps3 = 0.0");
+  off = replaced(off, "rate_spike_rate_radps2 = 40.0", "rate_spike_rate_radps2 = 0.0");
+  test::write_file(dir.path / "off.toml", off);
+  const Run before = motioncue_cli("replay --no-figures --quiet --config '" + (dir.path / "off.toml").string() +
+                                       "' --input " + drive("imu_city.csv") + " --out '" + (dir.path / "before").string() + "'",
+                                   dir.path);
+  INFO(before.err);
+  REQUIRE(before.status == 0);
+  const std::string jb = test::read_file(dir.path / "before" / "summary.json");
+  // The shipped configuration.
+  const Run after = motioncue_cli("replay --no-figures --quiet --input " + drive("imu_city.csv") + " --out '" +
+                                      (dir.path / "after").string() + "'",
+                                  dir.path);
+  INFO(after.err);
+  REQUIRE(after.status == 0);
+  const std::string ja = test::read_file(dir.path / "after" / "summary.json");
+  // The commanded legs' acceleration (from their commanded velocities): on the first ticks,
+  // and its peak after the first 0.1 s.
+  const auto leg_acceleration = [](const CsvTable& t, double& first, double& peak) {
+    std::vector<std::vector<double>> v;
+    for (int i = 1; i <= 6; ++i) v.push_back(t.numbers("leg" + std::to_string(i) + "_velocity_cmd_mps"));
+    first = peak = 0.0;
+    for (std::size_t k = 0; k < v[0].size(); ++k)
+      for (int i = 0; i < 6; ++i) {
+        const double a = std::abs(v[i][k] - (k > 0 ? v[i][k - 1] : 0.0)) / 1e-3;
+        if (k < 3) first = std::max(first, a);
+        if (k > 100) peak = std::max(peak, a);
+      }
+  };
+  double first_b, peak_b, first_a, peak_a;
+  leg_acceleration(csv(dir.path / "before" / "timeseries.csv"), first_b, peak_b);
+  leg_acceleration(csv(dir.path / "after" / "timeseries.csv"), first_a, peak_a);
+  std::printf("imu_city.csv without the input conditioning: guard %.3f s, leg acceleration %.2f m/s² on tick 1, peak %.2f "
+              "after; with it: guard %.3f s, %.3f m/s² on tick 1, peak %.2f, %ld spike ticks held\n",
+              json_number(jb, "guard_active_s"), first_b, peak_b, json_number(ja, "guard_active_s"), first_a, peak_a,
+              long(json_number(ja, "input_spike_ticks")));
+  CHECK(first_b > 5.0);  // the problem is real: tick 1 was a step of about the legs' limit (10 m/s²)
+  CHECK(json_number(ja, "guard_active_s") == 0.0);
+  CHECK(json_number(ja, "guard_first_active_s") == -1.0);
+  CHECK(first_a < 0.05);          // no step on tick 1
+  CHECK(peak_a < 0.6 * peak_b);   // the spikes and the vibration no longer reach the legs
+  CHECK(json_number(ja, "input_spike_ticks") >= 10);  // the ten spikes (each held over its sample's ticks)
+  CHECK(json_number(jb, "input_spike_ticks") == 0.0);
+  // No stderr warning: the file says it is specific force.
+  CHECK(after.err.find("looks like specific force") == std::string::npos);
+}
+
+TEST_CASE("replay: the IMU-like drive's clean version stays within 0.8 of the stroke", "[replay][imu]") {
+  test::TempDir dir;
+  const Run r = motioncue_cli("replay --no-figures --quiet --input " + drive("imu_city_clean.csv") + " --out '" +
+                                  (dir.path / "c").string() + "'",
+                              dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string js = test::read_file(dir.path / "c" / "summary.json");
+  const double use = max_of_json_array(js, "peak_stroke_use_per_leg");
+  std::printf("imu_city_clean.csv: peak stroke use %.3f\n", use);
+  CHECK(use <= 0.8);
+  CHECK(use > 0.1);  // it does move the platform
+  CHECK(json_number(js, "guard_active_s") == 0.0);
+}
+
+TEST_CASE("replay: an IMU file given as acceleration is warned about, naming the columns to use", "[replay][imu]") {
+  test::TempDir dir;
+  std::string text = test::read_file(test::config_dir() / "drives" / "imu_city_clean.csv");
+  text = replaced(text, "fx_mps2,fy_mps2,fz_mps2", "ax_mps2,ay_mps2,az_mps2");
+  test::write_file(dir.path / "imu_as_acc.csv", text.substr(0, text.rfind('\n', 60000) + 1));  // the first seconds
+  const Run r = motioncue_cli("replay --no-figures --quiet --config '" + (test::config_dir() / "motioncue.toml").string() +
+                                  "' --input '" + (dir.path / "imu_as_acc.csv").string() + "' --out '" + (dir.path / "w").string() + "'",
+                              dir.path);
+  INFO(r.err);
+  CHECK_THAT(r.err, Catch::Contains("imu_as_acc.csv") && Catch::Contains("looks like specific force") &&
+                        Catch::Contains("fx_mps2, fy_mps2, fz_mps2"));
 }

@@ -75,3 +75,46 @@ TEST_CASE("config: every shipped engine file loads, and each MPC variant is the 
   }
   CHECK(engines == 6);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle
 }
+
+TEST_CASE("engine config: [input_conditioning] reaches the engine; bad values name the file, line and key",
+          "[config][input_conditioning]") {
+  const EngineConfig c = load_engine_config(test::config_dir() / "motioncue.toml");
+  CHECK(c.input.fade_in == 1.0);
+  CHECK(c.input.specific_force[2].order == 2);
+  CHECK(c.input.angular_rate[0].cutoff_hz == 15.0);
+  CHECK(c.input.force_spike_rate == 400.0);
+  CHECK(c.input.max_sample_gap == 0.25);
+  test::TempDir dir;
+  const std::string text = test::shipped_engine_text();
+  const auto error_with = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto p = t.find(from);
+    REQUIRE(p != std::string::npos);
+    t.replace(p, from.size(), to);
+    test::write_file(dir.path / "m.toml", t);
+    try {
+      (void)load_engine_config(dir.path / "m.toml");
+    } catch (const ConfigError& e) {
+      return std::make_pair(std::string(e.what()), test::line_of(t, to));
+    }
+    return std::make_pair(std::string(), 0);
+  };
+  {
+    const auto [e, line] = error_with("force_lowpass_order = [2, 2, 2]", "force_lowpass_order = [2, 3, 2]");
+    CHECK_THAT(e, Catch::Contains("m.toml:" + std::to_string(line)) && Catch::Contains("force_lowpass_order") &&
+                      Catch::Contains("3"));
+  }
+  {
+    const auto [e, line] = error_with("rate_cutoff_Hz = [15.0, 15.0, 15.0]", "rate_cutoff_Hz = [15.0, 15.0, 400.0]");
+    CHECK_THAT(e, Catch::Contains("m.toml:" + std::to_string(line)) && Catch::Contains("rate_cutoff_Hz") &&
+                      Catch::Contains("axis z") && Catch::Contains("250"));
+  }
+  {
+    const auto [e, line] = error_with("fade_in_s = 1.0", "fade_in_s = 100.0");
+    CHECK_THAT(e, Catch::Contains("m.toml:" + std::to_string(line)) && Catch::Contains("fade_in_s") && Catch::Contains("60"));
+  }
+  {
+    const auto [e, line] = error_with("spike_hold_s = 0.05", "spike_holds = 0.05");
+    CHECK_THAT(e, Catch::Contains("spike_holds"));
+  }
+}

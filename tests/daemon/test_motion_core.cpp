@@ -336,3 +336,29 @@ TEST_CASE("motion core: the sender's clock stepping back does not freeze the der
   }
   CHECK(core.engine().output().vehicle.dw_IV_V.z() == Approx(0.0).margin(1e-9));
 }
+
+TEST_CASE("motion core: a fade goes towards rest f = (0, 0, g), whatever the vehicle's attitude", "[daemon][core]") {
+  Setup s;
+  MotionCore core(s.ec, s.dp);
+  VehicleState none;
+  while (!core.ramp_done() || core.at_park()) core.step(BaseState::Engaging, 0.0, none, false);
+  // A car standing on a 10 % slope (nose up) and accelerating: its sensor reads a forward
+  // push plus gravity's share; at gain 0 the driver must feel level rest, not 1 g down or a tilt.
+  VehicleState v;
+  v.pitch = -0.1;
+  v.a_IVo_V = Vector3(1.0, 0.0, 0.0);
+  const double g = s.ec.washout.gravity;
+  for (int i = 1; i <= 3000; ++i) {
+    v.time = i * 1e-3;
+    const double gain = std::clamp(1.0 - i / 1000.0, 0.0, 1.0);  // fading out over 1 s
+    core.step(BaseState::Engaged, gain, v, true);
+    const Vector3 f = core.engine().output().cue_input.f_H;
+    REQUIRE(f.z() > g - 0.1);  // never a drop towards f = 0
+    if (i >= 1000) {
+      REQUIRE((f - Vector3(0.0, 0.0, g)).norm() < 1e-9);
+      REQUIRE(core.engine().output().cue_input.w_H.norm() < 1e-12);
+    }
+  }
+  // The engine's own fade-in started at ENGAGED (from rest too).
+  CHECK(core.engine().output().status.code != EngineCode::InputRejected);
+}

@@ -5,6 +5,7 @@
 
 #include "motioncue/tools/omct.hpp"
 #include "motioncue/tools/omct_report.hpp"
+#include "motioncue/vehicle/input_conditioning.hpp"
 #include "support/cueing_support.hpp"
 
 using namespace motioncue;
@@ -33,11 +34,12 @@ Deviation deviation(std::complex<double> measured, std::complex<double> expected
 // engine once had when it fell back to the FK of the guard's legs.)
 void check_against_linear_filters(const std::string& file, const EngineConfig& c, const OmctOptions& opt) {
   const ClassicalWashout washout(omct_engine_config(c).washout, c.dt);
+  const InputConditioning input(c.input, c.dt, c.washout.gravity);  // the engine's low-passes come first
   const std::vector<OmctPoint> pts = run_omct(c, omct_tests(), opt, 1);
   REQUIRE(pts.size() == omct_tests().size() * kOmctFrequencies);
   Deviation worst;
   for (const OmctPoint& p : pts) {
-    const std::complex<double> H = omct_linear_response(washout, *p.test, p.omega, opt);
+    const std::complex<double> H = omct_linear_response(washout, *p.test, p.omega, opt, &input);
     const Deviation d = deviation(p.cueing, H);
     worst.gain = std::max(worst.gain, d.gain);
     worst.phase_deg = std::max(worst.phase_deg, d.phase_deg);
@@ -127,16 +129,17 @@ TEST_CASE("OMCT: pure rotation without gravity's tilt matches its own linear res
   OmctOptions opt = OmctOptions::short_run();
   opt.rotation_tilts_gravity = false;
   const ClassicalWashout washout(c.washout, c.dt);
+  const InputConditioning input(c.input, c.dt, c.washout.gravity);
   for (const char* name : {"pitch", "pitch_to_surge", "roll_to_sway"})
     for (int k : {0, 4, 8, 11}) {
       const OmctTest& t = omct_test(name);
       const OmctPoint p = run_omct_point(c, t, omct_frequency(k), opt);
-      const std::complex<double> H = omct_linear_response(washout, t, p.omega, opt);
+      const std::complex<double> H = omct_linear_response(washout, t, p.omega, opt, &input);
       // With gravity the low-frequency pitch is reproduced by tilt coordination; without it,
       // only the high-passed rotation is left: the two models must differ.
       OmctOptions with = opt;
       with.rotation_tilts_gravity = true;
-      const std::complex<double> Hg = omct_linear_response(washout, t, p.omega, with);
+      const std::complex<double> Hg = omct_linear_response(washout, t, p.omega, with, &input);
       INFO(name << " at " << p.omega << " rad/s: measured " << p.cueing << ", model " << H << ", model with gravity " << Hg);
       CHECK(p.cueing_limits == kOmctNone);
       CHECK(deviation(p.cueing, H).gain < 0.01);
@@ -227,4 +230,44 @@ TEST_CASE("OMCT: phases are unwrapped next to the model's", "[omct]") {
   CHECK(omct_phase_near(std::polar(1.0, 170 * M_PI / 180), -185.0) == Approx(-190.0));
   CHECK(omct_phase_near(std::polar(1.0, -10 * M_PI / 180), 5.0) == Approx(-10.0));
   CHECK(omct_phase_near(std::polar(1.0, -170 * M_PI / 180), 175.0) == Approx(190.0));
+}
+
+TEST_CASE("OMCT: the default input conditioning costs at most 5° of phase at 3.98 rad/s on every direct test",
+          "[omct][input_conditioning]") {
+  const EngineConfig on = engine_config("motioncue.toml", false);
+  EngineConfig off = on;
+  off.input.fade_in = 0.0;
+  for (auto& l : off.input.specific_force) l.order = 0;
+  for (auto& l : off.input.angular_rate) l.order = 0;
+  off.input.force_spike_rate = off.input.rate_spike_rate = 0.0;
+  const double omega = omct_frequency(8);
+  REQUIRE(omega == Approx(3.98).epsilon(1e-3));
+  const OmctOptions opt = OmctOptions::short_run();
+  const InputConditioning input(on.input, on.dt, on.washout.gravity);
+  for (const char* name : {"pitch", "roll", "yaw", "surge", "sway", "heave"}) {
+    const OmctTest& t = omct_test(name);
+    const OmctPoint a = run_omct_point(on, t, omega, opt), b = run_omct_point(off, t, omega, opt);
+    const double dphase = std::arg(a.cueing / b.cueing) * 180 / M_PI;
+    const double dgain = std::abs(a.cueing) / std::abs(b.cueing) - 1.0;
+    // The low-pass alone, from its exact discrete response (the axis the test excites).
+    const int k = (t.input == OmctAxis::Roll || t.input == OmctAxis::Surge) ? 0 : (t.input == OmctAxis::Pitch || t.input == OmctAxis::Sway) ? 1 : 2;
+    const bool rotation = t.input == OmctAxis::Roll || t.input == OmctAxis::Pitch || t.input == OmctAxis::Yaw;
+    const double expected = std::arg(rotation ? input.rate_response(k, omega) : input.force_response(k, omega)) * 180 / M_PI;
+    std::printf("OMCT %s at %.2f rad/s: the input conditioning costs %.2f deg of phase, %.3f %% of gain\n", name, omega,
+                -dphase, dgain * 100);
+    INFO(name << ": phase cost " << -dphase << "°, low-pass " << -expected << "°, limits " << omct_limit_names(a.cueing_limits));
+    CHECK(std::abs(dphase) <= 5.0);
+    CHECK(std::abs(dgain) < 0.01);
+    CHECK(a.cueing_limits == kOmctNone);
+    if (t.input != OmctAxis::Pitch && t.input != OmctAxis::Roll)  // (pitch and roll also tilt gravity: f and ω filtered alike)
+      CHECK(dphase == Approx(expected).margin(0.2));
+  }
+}
+
+TEST_CASE("OMCT: a spike rate below the test's reports input_spike in limit_touched", "[omct][input_conditioning]") {
+  EngineConfig c = engine_config("motioncue.toml", false);
+  c.input.force_spike_rate = 0.5;  // m/s³: the surge sinusoid's 0.3·3.98 exceeds it
+  const OmctPoint p = run_omct_point(c, omct_test("surge"), omct_frequency(8), OmctOptions::short_run());
+  CHECK((p.cueing_limits & kOmctInputSpike) != 0);
+  CHECK_THAT(omct_limit_names(p.cueing_limits), Catch::Contains("input_spike"));
 }

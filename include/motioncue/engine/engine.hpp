@@ -46,6 +46,11 @@ class Engine {
 
   /// One tick with the newest vehicle sample. Real-time safe.
   EngineStatus step(const VehicleState& input) noexcept;
+  /// The same with a cue gain ∈ [0, 1] (the daemon's fades): the conditioned input is
+  /// blended with rest, f = (0, 0, g), ω = 0, by `cue_gain` times the fade-in.
+  EngineStatus step(const VehicleState& input, double cue_gain) noexcept;
+  /// Input spikes held since the last reset (ticks; input_conditioning.hpp).
+  long input_spikes() const noexcept;
 
   /// One tick on a leg trajectory given by the caller (a motion base's engage or park
   /// ramp) instead of the washout: `desired` goes through the workspace guard, then the

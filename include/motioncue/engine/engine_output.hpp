@@ -19,7 +19,10 @@ struct EngineOutput {
   double time = 0.0;                ///< s, engine time (ticks × dt)
   long tick = 0;                    ///< ticks since reset, no gaps
   VehicleState vehicle;             ///< the sample used (angular acceleration filled in)
-  HeadMotion vehicle_head;          ///< at the driver's head in the vehicle
+  HeadMotion vehicle_head;          ///< at the driver's head in the vehicle (the raw sample: what the driver would feel)
+  /// The cueing's input: the head motion of the conditioned sample (input_conditioning.hpp),
+  /// band-limited, spikes held, faded from rest.
+  HeadMotion cue_input;
   WashoutOutput washout;            ///< the washout's request (before the guard)
   LegState legs_desired;            ///< IK of the washout's request
   LegState legs_command;            ///< after the workspace guard: what the actuators are told

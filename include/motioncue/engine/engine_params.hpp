@@ -14,6 +14,7 @@
 #include "motioncue/hydraulics/hydraulic_params.hpp"
 #include "motioncue/platform_params.hpp"
 #include "motioncue/servo/servo_config.hpp"
+#include "motioncue/vehicle/input_conditioning_params.hpp"
 #include "motioncue/vehicle/vehicle_params.hpp"
 
 namespace motioncue {
@@ -48,6 +49,9 @@ struct EngineParams {
   /// step); the solve has this long.
   int cueing_delay_ticks = 5;
   VehicleParams vehicle;
+  /// What of the vehicle's signal reaches the cueing: low-pass, spike rejection, fade-in
+  /// (the engine file's [input_conditioning]).
+  InputConditioningParams input;
   GuardParams guard;
   double dt = 1e-3;                      ///< s, the tick (1 kHz)
   /// true: the hydraulic plant runs (a digital twin: actual lengths from the plant);

@@ -29,6 +29,9 @@ enum EngineFlag : std::uint32_t {
   kEngineMpcLate = 1u << 12,     ///< MPC: the plan due this tick had not arrived (the last one goes on)
   kEngineMpcFailed = 1u << 13,   ///< MPC: a solve gave no usable plan (the last one goes on)
   kEngineMpcFallback = 1u << 14, ///< MPC: no plan covers this tick: the head returns to neutral
+  /// The input conditioning held a new sample's axis as an isolated spike (no code of its
+  /// own: the input is still cued, without the spike).
+  kEngineInputSpike = 1u << 15,
 };
 
 /// Most severe first (the value of `code` is the highest-ranked condition present).

@@ -37,6 +37,8 @@
 
 namespace motioncue {
 
+class InputConditioning;
+
 /// The number of OMCT frequencies.
 inline constexpr int kOmctFrequencies = 12;
 /// ω_k = 10^(−1 + 0.2k) rad/s, k = 0..11 (0.100 … 15.849 rad/s).
@@ -91,6 +93,7 @@ enum OmctLimit : std::uint32_t {
   kOmctUnsteady = 1u << 7,      ///< the response had not settled within max_blocks
   kOmctMpcConstraint = 1u << 8, ///< MPC: a constraint of the plan was active (legs or tilt rate at a limit)
   kOmctMpcSolve = 1u << 9,      ///< MPC: a solve was late or failed, or no plan covered a tick
+  kOmctInputSpike = 1u << 10,   ///< the input conditioning held a sample as a spike (beyond its spike rate)
 };
 /// "none", or the names of the flags joined by '+': input_limit, scaling, tilt_rate,
 /// tilt_angle, guard, saturated, engine_error, unsteady, mpc_constraint, mpc_solve.
@@ -175,8 +178,12 @@ std::vector<OmctPoint> run_omct(const EngineConfig& config, const std::vector<Om
 /// share of the simulator's tilt, R_IS·g ẑ − g ẑ ≈ g (θ, −φ, 0): the surge output gains
 /// T_x g θ_sim and the sway output −T_y g φ_sim, θ_sim and φ_sim the simulator's pitch and
 /// roll responses above (this step's attitude: no delay between the channels).
+/// With `input`, the engine's input conditioning's low-passes come first: the specific-
+/// force deviation on axis k times its force filter's response, the rotation angle times
+/// its rate filter's (the spike gate and the fade-in are not linear: the OMCT's sinusoids
+/// stay below the spike rates, and its settle time covers the fade).
 std::complex<double> omct_linear_response(const ClassicalWashout& washout, const OmctTest& test, double omega,
-                                          const OmctOptions& options);
+                                          const OmctOptions& options, const InputConditioning* input = nullptr);
 
 /// The exact linear response of an engine configuration's cueing chain, classical washout
 /// (omct_linear_response above) or MPC, built once for many tests and frequencies.
@@ -202,6 +209,7 @@ class OmctLinearModel {
   struct Mpc;
   std::unique_ptr<ClassicalWashout> washout_;
   std::unique_ptr<Mpc> mpc_;
+  std::unique_ptr<InputConditioning> input_;
   double dt_;
 };
 

@@ -46,6 +46,9 @@ struct ReplaySummary {
   /// Cueing ticks whose commanded motion was the FK of the guard's legs instead of the
   /// washout's request (the guard acted, or its error was still decaying after it did).
   long command_from_legs_ticks = 0;
+  double first_guard_active_s = -1.0;    ///< time of the guard's first tick, −1 if none (1 ms: the start was a step)
+  /// Ticks on which the input conditioning held a new sample's axis as an isolated spike.
+  long input_spike_ticks = 0;
   long pump_exceeded_ticks = 0;          ///< ticks whose flow or supply power exceeded the pump's rating
   double first_pump_exceeded_s = -1.0;   ///< time of the first such tick, −1 if none
   double real_time_factor = 0.0;         ///< simulated time / wall time of the engine ticks

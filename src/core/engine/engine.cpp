@@ -15,6 +15,7 @@
 #include "motioncue/perception/vestibular_model.hpp"
 #include "motioncue/servo/leg_servo.hpp"
 #include "motioncue/vehicle/angular_acceleration.hpp"
+#include "motioncue/vehicle/input_conditioning.hpp"
 
 namespace motioncue {
 
@@ -38,7 +39,7 @@ void raise(EngineStatus& s, EngineCode c, std::uint32_t flag) {
 struct Engine::Impl {
   explicit Impl(const EngineParams& config);
   void reset_at(const LegVector& lengths) noexcept;
-  EngineStatus step(const VehicleState& input) noexcept;
+  EngineStatus step(const VehicleState& input, double cue_gain) noexcept;
   EngineStatus step_legs(const LegState& desired) noexcept;
   void begin_tick(EngineStatus& status) noexcept;
   void finish_tick() noexcept;
@@ -62,8 +63,12 @@ struct Engine::Impl {
   CoupledLoad coupled_load_;
   LegGeometry geo_;
   VestibularModel vestibular_vehicle_, vestibular_simulator_;
+  // The MPC's reference: what the driver would perceive of the conditioned input (the cue
+  // asked for), so that its prediction's input and its reference are one signal.
+  VestibularModel vestibular_cue_;
   double supply_pressure_;
   AngularAccelerationEstimate angular_acceleration_;  // for samples without one
+  InputConditioning conditioning_;
   long guard_ticks_ = 0;
   long command_from_legs_ticks_ = 0;
   EngineOutput out_;
@@ -82,7 +87,9 @@ Engine::Impl::Impl(const EngineParams& config)
       fk_actual_(model_),
       vestibular_vehicle_(config.dt),
       vestibular_simulator_(config.dt),
-      supply_pressure_(config.hydraulics.supply_pressure) {
+      vestibular_cue_(config.dt),
+      supply_pressure_(config.hydraulics.supply_pressure),
+      conditioning_(config.input, config.dt, config.washout.gravity) {
   reset_at(model_.neutral_lengths());
 }
 
@@ -97,13 +104,17 @@ void Engine::reset() noexcept { impl_->reset_at(impl_->model_.neutral_lengths())
 void Engine::reset_at(const LegVector& lengths) noexcept { impl_->reset_at(lengths); }
 void Engine::restart_cueing() noexcept {
   impl_->washout_.reset();
+  impl_->conditioning_.reset();
+  impl_->vestibular_cue_.reset(Vector3(0.0, 0.0, impl_->config_.washout.gravity));
   if (impl_->mpc_) impl_->mpc_->reset();
 }
 bool Engine::cueing_solve_pending() const noexcept { return impl_->mpc_ && impl_->mpc_->solve_pending(); }
 bool Engine::solve_cueing() { return impl_->mpc_ && impl_->mpc_->solve(); }
 MpcCueing* Engine::mpc() noexcept { return impl_->mpc_.get(); }
 const MpcCueing* Engine::mpc() const noexcept { return impl_->mpc_.get(); }
-EngineStatus Engine::step(const VehicleState& input) noexcept { return impl_->step(input); }
+EngineStatus Engine::step(const VehicleState& input) noexcept { return impl_->step(input, 1.0); }
+EngineStatus Engine::step(const VehicleState& input, double cue_gain) noexcept { return impl_->step(input, cue_gain); }
+long Engine::input_spikes() const noexcept { return impl_->conditioning_.spikes(); }
 EngineStatus Engine::step_legs(const LegState& desired) noexcept { return impl_->step_legs(desired); }
 const EngineOutput& Engine::output() const noexcept { return impl_->out_; }
 const EngineParams& Engine::params() const noexcept { return impl_->config_; }
@@ -133,7 +144,9 @@ void Engine::Impl::reset_at(const LegVector& lengths) noexcept {
   const Vector3 f_rest(0.0, 0.0, config_.washout.gravity);
   vestibular_vehicle_.reset(f_rest);
   vestibular_simulator_.reset(f_rest);
+  vestibular_cue_.reset(f_rest);
   angular_acceleration_.reset();
+  conditioning_.reset();
   guard_ticks_ = 0;
   command_from_legs_ticks_ = 0;
   capacity_.reset();
@@ -202,7 +215,7 @@ void Engine::Impl::begin_tick(EngineStatus& status) noexcept {
   out_.time = double(out_.tick) * config_.dt;
 }
 
-EngineStatus Engine::Impl::step(const VehicleState& input) noexcept {
+EngineStatus Engine::Impl::step(const VehicleState& input, double cue_gain) noexcept {
   begin_tick(out_.status);
 
   // Angular acceleration: given, or the slope between the last two distinct samples (the
@@ -211,10 +224,14 @@ EngineStatus Engine::Impl::step(const VehicleState& input) noexcept {
   if (!v.has_angular_acceleration) v.dw_IV_V = angular_acceleration_.update(v);
   out_.vehicle = v;
   out_.vehicle_head = head_motion(v, config_.vehicle.p_VoH_V, config_.washout.gravity);
+  // What of it the cueing gets: band-limited, spikes held, faded from rest.
+  const VehicleState& c = conditioning_.step(v, cue_gain);
+  if (conditioning_.spike_this_tick()) out_.status.flags |= kEngineInputSpike;
+  out_.cue_input = head_motion(c, config_.vehicle.p_VoH_V, config_.washout.gravity);
 
   // Washout (rejects non-finite samples itself, holding the last good one).
-  const WashoutStatus ws = mpc_ ? mpc_->step(out_.tick, out_.vehicle_head, out_.washout)
-                                : washout_.step(out_.vehicle_head, out_.washout);
+  const WashoutStatus ws = mpc_ ? mpc_->step(out_.tick, out_.cue_input, out_.washout)
+                                : washout_.step(out_.cue_input, out_.washout);
   if (mpc_) {
     if (mpc_->late_this_tick()) out_.status.flags |= kEngineMpcLate;
     if (mpc_->failed_this_tick()) out_.status.flags |= kEngineMpcFailed;
@@ -236,6 +253,7 @@ EngineStatus Engine::Impl::step_legs(const LegState& desired) noexcept {
   out_.vehicle.time = out_.time;
   out_.vehicle_head = HeadMotion{};
   out_.vehicle_head.f_H = Vector3(0.0, 0.0, config_.washout.gravity);
+  out_.cue_input = out_.vehicle_head;
   out_.legs_desired = desired;
   cueing_ = false;  // the commanded pose is the FK of the guarded legs
   finish_tick();
@@ -308,7 +326,10 @@ void Engine::Impl::finish_tick() noexcept {
   out_.simulator_head = simulator_head_motion(out_.actual, config_.washout.p_PoH_P, g);
   out_.perceived_vehicle = vestibular_vehicle_.step(out_.vehicle_head.f_H, out_.vehicle_head.w_H);
   out_.perceived_simulator = vestibular_simulator_.step(out_.simulator_head.f_H, out_.simulator_head.w_H);
-  if (mpc_ && cueing_) mpc_->end_tick(out_.tick, vestibular_vehicle_, vestibular_simulator_);
+  if (mpc_ && cueing_) {
+    vestibular_cue_.step(out_.cue_input.f_H, out_.cue_input.w_H);
+    mpc_->end_tick(out_.tick, vestibular_cue_, vestibular_simulator_);
+  }
 }
 
 }  // namespace motioncue

@@ -12,6 +12,7 @@
 #include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/cueing/simulator_cue.hpp"
 #include "motioncue/smoothstep.hpp"
+#include "motioncue/vehicle/input_conditioning.hpp"
 #include "motioncue/param_error.hpp"
 
 namespace motioncue {
@@ -85,6 +86,7 @@ void tick_limits(const Engine& e, std::uint32_t& cueing, std::uint32_t& whole) n
   std::uint32_t c = 0, w = 0;
   const std::uint32_t f = o.status.flags;
   if (f & kEngineInputLimited) c |= kOmctInputLimited;
+  if (f & kEngineInputSpike) c |= kOmctInputSpike;
   if (f & kEngineGuardActive) c |= kOmctGuard;
   if (f & (kEngineFkFailed | kEngineDynamicsSingular)) c |= kOmctEngineError;
   if (f & kEnginePlantFailed) w |= kOmctEngineError;
@@ -96,10 +98,10 @@ void tick_limits(const Engine& e, std::uint32_t& cueing, std::uint32_t& whole) n
     whole |= c | w;
     return;
   }
-  const Vector3 f_dev = o.vehicle_head.f_H - Vector3(0.0, 0.0, p.gravity);
+  const Vector3 f_dev = o.cue_input.f_H - Vector3(0.0, 0.0, p.gravity);
   for (int k = 0; k < 3; ++k) {
     const double lin_f = p.translational[std::size_t(k)].scaling.gain * f_dev(k);
-    const double lin_w = p.rotational[std::size_t(k)].scaling.gain * o.vehicle_head.w_H(k);
+    const double lin_w = p.rotational[std::size_t(k)].scaling.gain * o.cue_input.w_H(k);
     if (std::abs(o.washout.f_scaled(k) - lin_f) > 1e-9 * std::abs(lin_f) + 1e-12 ||
         std::abs(o.washout.w_scaled(k) - lin_w) > 1e-9 * std::abs(lin_w) + 1e-12)
       c |= kOmctScaling;
@@ -175,7 +177,7 @@ std::string omct_limit_names(std::uint32_t flags) {
       {kOmctInputLimited, "input_limit"}, {kOmctScaling, "scaling"},     {kOmctTiltRate, "tilt_rate"},
       {kOmctTiltAngle, "tilt_angle"},     {kOmctGuard, "guard"},         {kOmctSaturated, "saturated"},
       {kOmctEngineError, "engine_error"}, {kOmctUnsteady, "unsteady"},  {kOmctMpcConstraint, "mpc_constraint"},
-      {kOmctMpcSolve, "mpc_solve"}};
+      {kOmctMpcSolve, "mpc_solve"},      {kOmctInputSpike, "input_spike"}};
   std::string s;
   for (const auto& [bit, name] : kNames)
     if (flags & bit) s += (s.empty() ? "" : "+") + std::string(name);
@@ -190,7 +192,7 @@ OmctOptions OmctOptions::short_run() {
   o.min_block = 1.0;
   o.tolerance = 1e-3;
   o.whole_tolerance = 1e-3;
-  o.max_blocks = 4;
+  o.max_blocks = 6;  // the whole chain at 15.85 rad/s with the input low-pass settles in 5 (to 0.1 %)
   return o;
 }
 
@@ -310,7 +312,7 @@ std::vector<OmctPoint> run_omct(const EngineConfig& config, const std::vector<Om
 }
 
 std::complex<double> omct_linear_response(const ClassicalWashout& w, const OmctTest& test, double omega,
-                                          const OmctOptions& options) {
+                                          const OmctOptions& options, const InputConditioning* input) {
   const WashoutParams& p = w.params();
   const double g = p.gravity, G = options.rotation_tilts_gravity ? g : 0.0;
   const cd jw(0.0, omega);
@@ -337,6 +339,8 @@ std::complex<double> omct_linear_response(const ClassicalWashout& w, const OmctT
     case OmctAxis::Sway: df[1] = 1.0; break;
     case OmctAxis::Heave: df[2] = 1.0; break;
   }
+  if (input)  // the input conditioning's low-passes, per axis
+    for (int k = 0; k < 3; ++k) df[k] *= input->force_response(k, omega), ang[k] *= input->rate_response(k, omega);
   // The simulator, linearised about neutral: attitude (HP + tilt), head acceleration,
   // specific force f = Rᵀ(a + g ẑ) ≈ (a_x − g θ, a_y + g φ, a_z + g).
   const cd roll = R(0) * ang[0] + LS(1) * df[1] / g;
@@ -462,12 +466,13 @@ OmctLinearModel::OmctLinearModel(const EngineParams& config) : dt_(config.dt) {
   } else {
     washout_ = std::make_unique<ClassicalWashout>(c.washout, c.dt);
   }
+  input_ = std::make_unique<InputConditioning>(c.input, c.dt, c.washout.gravity);
 }
 
 OmctLinearModel::~OmctLinearModel() = default;
 
 std::complex<double> OmctLinearModel::response(const OmctTest& test, double omega, const OmctOptions& options) const {
-  if (washout_) return omct_linear_response(*washout_, test, omega, options);
+  if (washout_) return omct_linear_response(*washout_, test, omega, options, input_.get());
   const double g = mpc_->g, G = options.rotation_tilts_gravity ? g : 0.0;
   using cd = std::complex<double>;
   const cd jw(0.0, omega);
@@ -481,6 +486,7 @@ std::complex<double> OmctLinearModel::response(const OmctTest& test, double omeg
     case OmctAxis::Sway: U[1] = 1.0; break;
     case OmctAxis::Heave: U[2] = 1.0; break;
   }
+  for (int k = 0; k < 3; ++k) U[k] *= input_->force_response(k, omega), U[k + 3] *= input_->rate_response(k, omega);
   // The output: an attitude angle of the model state, or its linearised specific force.
   Eigen::RowVectorXd out = Eigen::RowVectorXd::Zero(mpc_->law.A.rows());
   switch (test.output) {

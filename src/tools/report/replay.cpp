@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "motioncue/tools/gnuplot.hpp"
+#include "motioncue/vehicle/angular_acceleration.hpp"
+#include "motioncue/vehicle/input_conditioning.hpp"
 #include "tools/report/figures.hpp"
 #include "tools/report/json_writer.hpp"
 
@@ -199,6 +201,8 @@ void ReplayRecorder::record(const EngineOutput& o, double step_seconds) {
   ReplaySummary& s = d.s;
   d.engine_seconds += step_seconds;
   s.status_counts[int(o.status.code)] += 1;
+  if ((o.status.flags & kEngineGuardActive) && s.first_guard_active_s < 0.0) s.first_guard_active_s = o.time;
+  if (o.status.flags & kEngineInputSpike) ++s.input_spike_ticks;
   if (o.status.flags & kEnginePumpExceeded) {
     if (s.pump_exceeded_ticks++ == 0) s.first_pump_exceeded_s = o.time;
   }
@@ -281,15 +285,34 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   return s;
 }
 
+namespace {
+/// The cueing's input for each sample of a drive, as Engine::step computes it.
+std::vector<HeadMotion> conditioned_head_motion(const EngineConfig& config, const std::vector<VehicleState>& states) {
+  std::vector<HeadMotion> out;
+  out.reserve(states.size());
+  AngularAccelerationEstimate dw;
+  InputConditioning conditioning(config.input, config.dt, config.washout.gravity);
+  for (VehicleState v : states) {
+    if (!v.has_angular_acceleration) v.dw_IV_V = dw.update(v);
+    out.push_back(head_motion(conditioning.step(v), config.vehicle.p_VoH_V, config.washout.gravity));
+  }
+  return out;
+}
+}  // namespace
+
 ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
   if (input.states.empty()) throw std::runtime_error(input.source + ": no vehicle samples to replay");
   ReplayRecorder rec(config, input.name, input.source, input.states.size(), options);
   Engine engine(config);
+  std::vector<HeadMotion> preview;
   if (MpcCueing* mpc = engine.mpc(); mpc && config.mpc.prediction == MpcPrediction::Preview) {
-    // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1).
-    mpc->set_preview([&input, &config](long tick, HeadMotion& head) {
-      if (tick < 1 || tick > long(input.states.size())) return false;
-      head = head_motion(input.states[std::size_t(tick - 1)], config.vehicle.p_VoH_V, config.washout.gravity);
+    // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1) as
+    // the cueing will get it: through the same input conditioning (deterministic: the
+    // engine's own conditioning gives these same values when it reaches them).
+    preview = conditioned_head_motion(config, input.states);
+    mpc->set_preview([&preview](long tick, HeadMotion& head) {
+      if (tick < 1 || tick > long(preview.size())) return false;
+      head = preview[std::size_t(tick - 1)];
       return true;
     });
   }

@@ -29,6 +29,8 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   j.key("peak_hydraulic_power_W").value(s.peak_hydraulic_power_W);
   j.key("guard_active_s").value(s.guard_active_s);
   j.key("command_from_legs_ticks").value(s.command_from_legs_ticks);
+  j.key("guard_first_active_s").value(s.first_guard_active_s);  // −1: never
+  j.key("input_spike_ticks").value(s.input_spike_ticks);
   j.key("real_time_factor").value(s.real_time_factor);
   j.key("engine_wall_time_s").value(s.wall_time_s);
   j.key("run_real_time_factor").value(s.run_real_time_factor);
