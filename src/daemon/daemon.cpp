@@ -2,11 +2,14 @@
 // started and joined (run()), and what they report.
 #include "daemon_impl.hpp"
 
+#include "motioncue/cueing/mpc_cueing.hpp"
+
 #include <arpa/inet.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #ifndef MOTIONCUE_VERSION
@@ -163,6 +166,13 @@ int Daemon::run(const DaemonRunOptions& options) {
   publisher.join();
   d.stop_receiving.store(true, std::memory_order_release);
   receiver.join();
+  if (const MpcCueing* m = d.core.engine().mpc()) {  // what a log replay needs to know (docs/daemon.md)
+    const MpcStats s = m->stats();
+    std::fprintf(stderr,
+                 "motioncued: MPC: %ld solves, %ld late, %ld failed, %ld fallback ticks (solve p50 %.0f us, p99 %.0f us, "
+                 "max %.0f us)\n",
+                 s.solves, s.late, s.failed, s.fallback_ticks, s.solve_us_p50, s.solve_us_p99, s.solve_us_max);
+  }
   return 0;
 }
 
