@@ -22,3 +22,11 @@ install(TARGETS motioncued RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(motioncuectl motioncuectl/main.cpp)
 target_link_libraries(motioncuectl PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
 install(TARGETS motioncuectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The simulator bridges (docs/integrations.md): one command per source.
+foreach(_b beamng lfs generic)
+  add_executable(motioncue_bridge_${_b} bridges/${_b}_main.cpp)
+  set_target_properties(motioncue_bridge_${_b} PROPERTIES OUTPUT_NAME motioncue-bridge-${_b})
+  target_link_libraries(motioncue_bridge_${_b} PRIVATE motioncue_bridges CLI11::CLI11 motioncue_warnings)
+  install(TARGETS motioncue_bridge_${_b} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

@@ -19,6 +19,7 @@ packages=(
   libsundials-dev                           # SUNDIALS 6.4: CVODE for the hydraulic plant
   libtomlplusplus-dev                       # toml++ 3.3: configuration files
   libcli11-dev                              # CLI11 2.1: command lines
+  nlohmann-json3-dev                        # nlohmann/json 3.11: JSON lines of the generic bridge
   catch2                                    # Catch2 2.13: tests and benchmarks
   liblcm-dev liblcm-bin                     # LCM 1.3.1: library, lcm-gen, lcm-logger
   libcereal-dev                             # cereal 1.3: proxsuite's CMake config requires it (the MPC QP benchmark)

@@ -125,6 +125,15 @@ if(MOTIONCUE_BUILD_DAEMON)
   target_compile_definitions(motioncue_daemon PRIVATE MOTIONCUE_VERSION="${PROJECT_VERSION}"
                              MOTIONCUE_GIT_DESCRIBE="${_git_describe}")
 
+  # ---- bridges: simulators' telemetry (BeamNG MotionSim, LFS OutSim, generic CSV/JSON lines)
+  # converted into vehicle_state_t (docs/integrations.md). After the daemon layer: they use
+  # its LCM types and message authentication; toml++ (mappings) and nlohmann/json (JSON lines).
+  find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+  add_library(motioncue_bridges STATIC bridges/bridge_sample.cpp bridges/beamng_motionsim.cpp bridges/lfs_outsim.cpp
+                                       bridges/generic_mapping.cpp bridges/bridge_runner.cpp)
+  target_link_libraries(motioncue_bridges PUBLIC motioncue_core motioncue_daemon motioncue_lcmtypes
+                        PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json motioncue_warnings)
+
   # Other programs generate their own bindings from the installed .lcm files.
   install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/lcm)
   install(FILES ${_hpp} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/motioncue_lcmtypes/motioncue)

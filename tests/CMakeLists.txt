@@ -68,6 +68,11 @@ if(MOTIONCUE_BUILD_TESTS)
       daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
+    # The simulator bridges (issue 18): golden packets from the public protocol descriptions,
+    # the generic mappings, the runner's counters, and end to end into the daemon.
+    add_executable(motioncue_bridge_tests bridges/test_bridges.cpp bridges/test_bridge_daemon.cpp)
+    target_link_libraries(motioncue_bridge_tests PRIVATE motioncue_test_support motioncue_bridges)
+    catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_")
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
@@ -150,6 +155,16 @@ if(MOTIONCUE_BUILD_BENCHMARKS)
   # measurement is scripts/bench.sh.
   add_test(NAME benchmarks_smoke COMMAND motioncue_bench [benchmark] --benchmark-samples 3 --benchmark-no-analysis)
   set_tests_properties(benchmarks_smoke PROPERTIES LABELS benchmark)
+  if(MOTIONCUE_BUILD_DAEMON)
+    # The bridges' throughput and added latency over UDP on lo (scripts/bench.sh); a short
+    # smoke run in CI (bridge_benchmark_smoke: 0.3 s per bridge at 2 kHz).
+    add_executable(motioncue_bench_bridges benchmarks/bench_bridges.cpp)
+    target_include_directories(motioncue_bench_bridges PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(motioncue_bench_bridges PRIVATE MOTIONCUE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+    target_link_libraries(motioncue_bench_bridges PRIVATE motioncue_bridges motioncue_warnings)
+    add_test(NAME bridge_benchmark_smoke COMMAND motioncue_bench_bridges 2000 0.3)
+    set_tests_properties(bridge_benchmark_smoke PROPERTIES LABELS benchmark TIMEOUT 120)
+  endif()
 endif()
 
 if(MOTIONCUE_BUILD_TESTS)
