@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <toml++/toml.hpp>
+#include <toml++/toml.h>
 
 #include "motioncue/param_error.hpp"
 #include "motioncue/vehicle/specific_force.hpp"

@@ -349,7 +349,7 @@ TEST_CASE("runner: malformed packets are counted by kind and dropped; good ones 
   vehicle_state_t m{};
   const auto& enc = runner.publisher()->last_encoded();
   REQUIRE(m.decode(enc.data(), 0, int(enc.size())) == int(enc.size()));
-  CHECK(m.accel_kind == vehicle_state_t::SPECIFIC_FORCE);
+  CHECK(int(m.accel_kind) == int(vehicle_state_t::SPECIFIC_FORCE));
   CHECK(m.seq == 5);
   CHECK(m.utime == 5000);
   CHECK(m.reset_count == 1);
