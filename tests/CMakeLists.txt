@@ -73,6 +73,9 @@ if(MOTIONCUE_BUILD_TESTS)
     add_executable(motioncue_bridge_tests bridges/test_bridges.cpp bridges/test_bridge_daemon.cpp)
     target_link_libraries(motioncue_bridge_tests PRIVATE motioncue_test_support motioncue_bridges)
     catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_")
+    # The three commands as a user runs them (dry runs, exit codes, SIGTERM, UDP on lo).
+    add_test(NAME bridge_commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/bridge_cli.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(bridge_commands PROPERTIES TIMEOUT 120 LABELS bridge)
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
