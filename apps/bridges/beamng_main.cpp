@@ -12,11 +12,7 @@ int main(int argc, char** argv) {
   app.add_option("--roll-sign", bo.roll_sign, "1 or -1: multiplies rollPos, rollRate, rollAcc")->check(CLI::IsMember({-1.0, 1.0}));
   app.add_option("--pitch-sign", bo.pitch_sign, "1 or -1: multiplies pitchPos, pitchRate, pitchAcc")->check(CLI::IsMember({-1.0, 1.0}));
   app.add_option("--yaw-sign", bo.yaw_sign, "1 or -1: multiplies yawRate, yawAcc")->check(CLI::IsMember({-1.0, 1.0}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   BridgeRunOptions ro;
   if (!cli::resolve(name, o, ro)) return 2;
   const double g = ro.gravity;

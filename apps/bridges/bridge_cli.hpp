@@ -37,6 +37,16 @@ inline void add_common(CLI::App& app, CommonOptions& o, int default_port, long l
   app.add_option("--max-packets", o.max_packets, "Stop after this many packets or lines (0: run until SIGINT/SIGTERM)");
 }
 
+/// Parses the command line: -1 to go on, else the exit code (0 for --help, 2 for an error).
+inline int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return -1;
+}
+
 /// Fills `ro` from the options and the daemon's configuration; returns false (message printed) on bad input.
 inline bool resolve(const std::string& name, const CommonOptions& o, BridgeRunOptions& ro) {
   ro.name = name;

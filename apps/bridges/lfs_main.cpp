@@ -11,11 +11,7 @@ int main(int argc, char** argv) {
   std::string opts = "0";
   app.add_option("--outsim-opts", opts, "LFS cfg.txt's \"OutSim Opts\" (hexadecimal, as there): 0 = OutSimPack; e.g. ff = OutSimPack2, 272 bytes")
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   unsigned long v = 0;
   try {
     std::size_t used = 0;

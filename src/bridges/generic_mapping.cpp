@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -374,6 +375,15 @@ DecodeResult GenericDecoder::finish(const double* values, BridgeSample& out) con
   s.f_V = m_.gravity_included ? acc : specific_force_from_acceleration(acc, s.roll, s.pitch, m_.gravity);
   out = s;
   return {};
+}
+
+LineDecoder generic_line_decoder(GenericMapping mapping) {
+  auto dec = std::make_shared<GenericDecoder>(std::move(mapping));
+  LineDecoder ld;
+  ld.decode = [dec](std::string_view line, BridgeSample& s) { return dec->decode(line, s); };
+  ld.header_taken = [dec] { return dec->header_taken(); };
+  ld.skipped = [dec] { return dec->skipped(); };
+  return ld;
 }
 
 }  // namespace motioncue::bridges

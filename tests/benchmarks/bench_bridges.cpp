@@ -2,7 +2,7 @@
 // bridge on one core, added latency p99 < 0.2 ms). For each bridge: a sender thread paces
 // datagrams at `rate` over UDP on 127.0.0.1 to the bridge's runner (its own thread, as the
 // command runs it), which converts and publishes vehicle_state_t with LCM (udpm:// on lo,
-// ttl=0; memq:// if this host has no multicast route). Printed, as MEDIAN lines for
+// ttl=0; without a multicast route, encoded and signed but not sent). Printed, as MEDIAN lines for
 // scripts/bench.sh: the rate reached, the runner thread's CPU time per packet (the one-core
 // capacity is its inverse) and the latency from recv() returning to lcm_publish() returning
 // (p50, p99). The kernel's wake-up of the runner is not part of that latency.
@@ -86,16 +86,18 @@ int main(int argc, char** argv) {
   const std::string url = "udpm://239.255.76.67:7699?ttl=0";
   lcm_t* lcm = lcm_create(url.c_str());
   const char* used = "udpm (lo, ttl=0)";
-  if (!lcm) {
-    lcm = lcm_create("memq://");
-    used = "memq (no multicast route on this host)";
-  }
+  if (!lcm) used = "none: no multicast route on this host (ip route add 224.0.0.0/4 dev lo), so encoded and signed but not sent";
   std::printf("bridges benchmark: %.0f packets/s for %.1f s per bridge, LCM %s\n", rate, seconds, used);
   const double g = 9.81;
   BridgeRunOptions o;
   o.quiet = true;
   o.gravity = g;
   o.channel = "MOTIONCUE_BENCH_VEHICLE_STATE";
+  if (!lcm) {  // the runner's dry run: converted, encoded, signed; one line printed, to a scratch file
+    o.dry_run = true;
+    o.print_every = ~std::uint64_t(0);
+    o.out = std::tmpfile();
+  }
   {
     BridgeRunner r(o, [g](const std::uint8_t* d, std::size_t n, BridgeSample& s) {
       return decode_beamng_motionsim(d, n, g, BeamngOptions{}, s);
@@ -122,15 +124,10 @@ int main(int argc, char** argv) {
                                   rate, seconds));
   }
   for (const char* which : {"imu_logger_csv", "vehicle_model_json"}) {
-    auto dec = std::make_shared<GenericDecoder>(
-        load_generic_mapping(std::string(MOTIONCUE_SOURCE_CONFIG_DIR) + "/bridges/" + which + ".toml"));
     BridgeRunOptions go = o;
     go.udp_lines = true;
-    LineDecoder ld;
-    ld.decode = [dec](std::string_view line, BridgeSample& s) { return dec->decode(line, s); };
-    ld.header_taken = [dec] { return dec->header_taken(); };
-    ld.skipped = [dec] { return dec->skipped(); };
-    BridgeRunner r(go, ld);
+    BridgeRunner r(go, generic_line_decoder(load_generic_mapping(std::string(MOTIONCUE_SOURCE_CONFIG_DIR) + "/bridges/" +
+                                                                 which + ".toml")));
     const bool csv = std::string(which) == "imu_logger_csv";
     print(csv ? "generic-csv" : "generic-json", run_one(r, lcm, [csv](std::uint32_t i) {
       char b[256];
@@ -146,6 +143,6 @@ int main(int argc, char** argv) {
       return std::vector<std::uint8_t>(b, b + n);
     }, rate, seconds));
   }
-  lcm_destroy(lcm);
+  if (lcm) lcm_destroy(lcm);
   return 0;
 }

@@ -111,74 +111,83 @@ void drive_and_check(DaemonHarness& h, BridgeRunner& runner, Feed& feed) {
   h.check_commands();
 }
 
+// The bridge's runner in its own thread, as the command runs it; stopped and joined on
+// scope exit (also when a REQUIRE fails).
+struct RunnerThread {
+  BridgeRunner& runner;
+  std::thread t;
+  explicit RunnerThread(BridgeRunner& r) : runner(r), t([this] { runner.run(); }) {}
+  ~RunnerThread() {
+    runner.request_stop();
+    t.join();
+  }
+};
+
+// Harness (plant off), bridge publishing into the daemon's LCM, 200 Hz datagrams from `make`.
+template <class Decoder, class Make>
+void run_end_to_end(std::int64_t source_id, Decoder make_decoder, Make make) {
+  test::HarnessOptions ho;
+  ho.plant = false;
+  DaemonHarness h(ho);
+  BridgeRunOptions o;
+  o.quiet = true;
+  o.channel = h.dp.vehicle_channel;
+  o.gravity = h.ec.platform.gravity;
+  o.source_id = source_id;
+  BridgeRunner runner(o, make_decoder(o.gravity));
+  runner.open(h.daemon->lcm());
+  RunnerThread rt(runner);
+  Feed feed;
+  feed.start(runner.port(), make);
+  drive_and_check(h, runner, feed);
+}
+
 }  // namespace
 
 TEST_CASE("end to end: LFS OutSim over UDP -> bridge -> daemon: braking pitches, a left turn rolls, legs by IK",
           "[bridge][e2e]") {
-  test::HarnessOptions ho;
-  ho.plant = false;
-  DaemonHarness h(ho);
-  BridgeRunOptions o;
-  o.quiet = true;
-  o.channel = h.dp.vehicle_channel;
-  o.gravity = h.ec.platform.gravity;
-  o.source_id = 4123;
-  const OutSimLayout layout(0);
-  const double g = o.gravity;
-  BridgeRunner runner(o, [&layout, g](const std::uint8_t* d, std::size_t n, BridgeSample& s) { return layout.decode(d, n, g, s); });
-  runner.open(h.daemon->lcm());
-  std::thread rt([&] { runner.run(); });
-  Feed feed;
-  feed.start(runner.port(), [](int phase, std::uint32_t i) {
-    test::OutSimMainFields f;
-    const double H = 0.6;  // not facing world +Y: the world-to-car rotation matters
-    const double fx = -std::sin(H), fy = std::cos(H), lx = -std::cos(H), ly = -std::sin(H);
-    f.heading = H;
-    f.vel[0] = 20 * fx;
-    f.vel[1] = 20 * fy;
-    if (phase == 1) {
-      f.accel[0] = -4.0 * fx;
-      f.accel[1] = -4.0 * fy;
-    } else if (phase == 2) {
-      f.accel[0] = 4.0 * lx;
-      f.accel[1] = 4.0 * ly;
-      f.angvel[2] = 0.2;
-    }
-    return test::outsim_pack(10 * i, f);
-  });
-  drive_and_check(h, runner, feed);
-  runner.request_stop();
-  rt.join();
+  static const OutSimLayout layout(0);
+  run_end_to_end(
+      4123,
+      [](double g) {
+        return PacketDecoder([g](const std::uint8_t* d, std::size_t n, BridgeSample& s) { return layout.decode(d, n, g, s); });
+      },
+      [](int phase, std::uint32_t i) {
+        test::OutSimMainFields f;
+        const double H = 0.6;  // not facing world +Y: the world-to-car rotation matters
+        const double fx = -std::sin(H), fy = std::cos(H), lx = -std::cos(H), ly = -std::sin(H);
+        f.heading = H;
+        f.vel[0] = 20 * fx;
+        f.vel[1] = 20 * fy;
+        if (phase == 1) {
+          f.accel[0] = -4.0 * fx;
+          f.accel[1] = -4.0 * fy;
+        } else if (phase == 2) {
+          f.accel[0] = 4.0 * lx;
+          f.accel[1] = 4.0 * ly;
+          f.angvel[2] = 0.2;
+        }
+        return test::outsim_pack(10 * i, f);
+      });
 }
 
 TEST_CASE("end to end: BeamNG MotionSim over UDP -> bridge -> daemon: braking pitches, a left turn rolls",
           "[bridge][e2e]") {
-  test::HarnessOptions ho;
-  ho.plant = false;
-  DaemonHarness h(ho);
-  BridgeRunOptions o;
-  o.quiet = true;
-  o.channel = h.dp.vehicle_channel;
-  o.gravity = h.ec.platform.gravity;
-  o.source_id = 4444;
-  const double g = o.gravity;
-  BridgeRunner runner(o, [g](const std::uint8_t* d, std::size_t n, BridgeSample& s) {
-    return decode_beamng_motionsim(d, n, g, BeamngOptions{}, s);
-  });
-  runner.open(h.daemon->lcm());
-  std::thread rt([&] { runner.run(); });
-  Feed feed;
-  feed.start(runner.port(), [](int phase, std::uint32_t) {
-    test::BeamngFields f;
-    f.vel[1] = -20.0;
-    if (phase == 1) f.acc[1] = 4.0;  // toward the rear: braking
-    if (phase == 2) {
-      f.acc[0] = 4.0;  // toward the left
-      f.yawRate = 0.2;
-    }
-    return test::beamng_packet(f);
-  });
-  drive_and_check(h, runner, feed);
-  runner.request_stop();
-  rt.join();
+  run_end_to_end(
+      4444,
+      [](double g) {
+        return PacketDecoder([g](const std::uint8_t* d, std::size_t n, BridgeSample& s) {
+          return decode_beamng_motionsim(d, n, g, BeamngOptions{}, s);
+        });
+      },
+      [](int phase, std::uint32_t) {
+        test::BeamngFields f;
+        f.vel[1] = -20.0;
+        if (phase == 1) f.acc[1] = 4.0;  // toward the rear: braking
+        if (phase == 2) {
+          f.acc[0] = 4.0;  // toward the left
+          f.yawRate = 0.2;
+        }
+        return test::beamng_packet(f);
+      });
 }

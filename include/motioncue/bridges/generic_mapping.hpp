@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "motioncue/bridges/bridge_runner.hpp"
 #include "motioncue/bridges/bridge_sample.hpp"
 
 namespace motioncue::bridges {
@@ -89,5 +90,8 @@ class GenericDecoder {
   bool skipped_ = false;
   std::vector<std::string_view> cells_;
 };
+
+/// The runner's line decoder over one GenericDecoder of `mapping`.
+LineDecoder generic_line_decoder(GenericMapping mapping);
 
 }  // namespace motioncue::bridges
