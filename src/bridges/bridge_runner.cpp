@@ -165,8 +165,8 @@ void BridgeRunner::open(lcm_t* lcm) {
   } else {
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0) throw std::runtime_error(std::string("cannot create a UDP socket: ") + std::strerror(errno));
-    const int one = 1;
-    setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    // No SO_REUSEADDR: on Linux it would let a second bridge bind the same UDP port and
+    // take half the datagrams; a port in use is an error.
     const int rcvbuf = 1 << 20;
     setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
     sockaddr_in a{};

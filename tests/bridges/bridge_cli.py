@@ -55,10 +55,27 @@ def send(port, packets):
     s.close()
 
 
+class Bridge:
+    """A bridge process; returns once it says it is listening (its socket is bound then)."""
+
+    def __init__(self, cmd):
+        self.p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.first = self.p.stderr.readline()  # "...: listening on UDP 127.0.0.1:PORT, ..."
+
+    def send_signal(self, sig):
+        self.p.send_signal(sig)
+
+    def communicate(self, timeout):
+        out, err = self.p.communicate(timeout=timeout)
+        return out, self.first + err
+
+    @property
+    def returncode(self):
+        return self.p.returncode
+
+
 def start(cmd):
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(0.5)  # bound and listening (the bridge prints its first line then)
-    return p
+    return Bridge(cmd)
 
 
 config = os.path.join(src, "config")
