@@ -313,7 +313,7 @@ TEST_CASE("generic: mapping errors name file, line, key, the value and what is a
 
 // ---- the runner: counters, publisher, source time ---------------------------------------
 
-TEST_CASE("runner: malformed packets are counted by kind and dropped; good ones published in sequence", "[bridge][runner]") {
+TEST_CASE("runner: malformed packets are counted by kind and dropped, good ones published in sequence", "[bridge][runner]") {
   BridgeRunOptions o;
   o.dry_run = true;
   o.quiet = true;
