@@ -81,27 +81,25 @@ void drive_and_check(DaemonHarness& h, BridgeRunner& runner, Feed& feed) {
   REQUIRE(h.wait_status([](const St& s) { return s.state == int(St::ENGAGED) && s.cue_gain > 0.99; }, 8.0));
   const PlatformModel model(h.ec.platform);
   const LegVector L0 = model.neutral_lengths();
+  // A command whose legs moved from neutral along `d` (cosine > 0.5, and by more than 1 mm).
+  const auto along = [&L0](const LegVector& d) {
+    return [&L0, d](const actuator_command_t& c) {
+      LegVector L;
+      for (int k = 0; k < 6; ++k) L[k] = c.length_m[k];
+      return (L - L0).dot(d) > 0.5 * (L - L0).norm() * d.norm() && (L - L0).norm() > 1e-3;
+    };
+  };
 
   // Braking: the platform pitches nose down (+pitch), the legs as IK says.
   feed.phase = 1;
   REQUIRE(h.wait_status([](const St& s) { return s.attitude_cmd_rad[1] > 0.01; }, 5.0));
-  const LegVector d_pitch = attitude_direction(model, 0.0, 0.02);
-  REQUIRE(h.wait_command([&](const actuator_command_t& c) {
-    LegVector L;
-    for (int k = 0; k < 6; ++k) L[k] = c.length_m[k];
-    return (L - L0).dot(d_pitch) > 0.5 * (L - L0).norm() * d_pitch.norm() && (L - L0).norm() > 1e-3;
-  }, 5.0));
+  REQUIRE(h.wait_command(along(attitude_direction(model, 0.0, 0.02)), 5.0));
   CHECK(h.last_status().attitude_cmd_rad[1] > 0.0);
 
   // A left turn: the platform rolls right side down (+roll), the legs as IK says.
   feed.phase = 2;
   REQUIRE(h.wait_status([](const St& s) { return s.attitude_cmd_rad[0] > 0.01; }, 5.0));
-  const LegVector d_roll = attitude_direction(model, 0.02, 0.0);
-  REQUIRE(h.wait_command([&](const actuator_command_t& c) {
-    LegVector L;
-    for (int k = 0; k < 6; ++k) L[k] = c.length_m[k];
-    return (L - L0).dot(d_roll) > 0.5 * (L - L0).norm() * d_roll.norm() && (L - L0).norm() > 1e-3;
-  }, 5.0));
+  REQUIRE(h.wait_command(along(attitude_direction(model, 0.02, 0.0)), 5.0));
   const St s = h.last_status();
   CHECK(s.attitude_cmd_rad[0] > 0.0);
   CHECK(s.inputs_rejected == 0);
