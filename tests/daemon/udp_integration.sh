@@ -135,8 +135,13 @@ wait "$logger3" 2>/dev/null || true
 cat "$work/daemon3.log"
 [[ $client3 -eq 0 ]] || { echo "run 3 (MPC): the client's checks failed"; exit 1; }
 [[ $daemon3_rc -eq 0 ]] || { echo "run 3 (MPC): motioncued exited with $daemon3_rc (expected 0)"; exit 1; }
-"$build/bin/motioncue" replay --config "$config3" --lcm-log "$work/traffic3.lcm" --out "$work/replay3" --no-figures --quiet | tee "$work/replay3.txt"
+replay3_rc=0
+"$build/bin/motioncue" replay --config "$config3" --lcm-log "$work/traffic3.lcm" --out "$work/replay3" --no-figures --quiet \
+  >"$work/replay3.txt" 2>&1 || replay3_rc=$?
+cat "$work/replay3.txt"
 if ! grep -q "reproduced (all within 1e-9)" "$work/replay3.txt"; then
+  grep -q "max difference to the logged commands" "$work/replay3.txt" ||
+    { echo "run 3 (MPC): the log replay failed (exit $replay3_rc)"; exit 1; }
   # The replay solves inline, on time; a plan the daemon's worker delivered late (a loaded
   # host) was discarded there and the last plan went on: then, and only then, the commands
   # may differ. The safe outcome is what is asserted: the client's checks (limits, no
