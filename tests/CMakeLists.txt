@@ -167,7 +167,7 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
 endif()
 
 # The Python sweeps and tuner (python/motioncue, issue 19): pytest in the project venv made by
-# scripts/setup.sh, on two 3 s drives (about a minute on 2 cores: three LocalClusters start).
+# scripts/setup.sh, on two 3 s drives (40 s to 160 s on these 2 loaded cores: three LocalClusters start).
 if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     add_test(NAME python_sweep_and_tune
