@@ -192,7 +192,7 @@ OmctOptions OmctOptions::short_run() {
   o.min_block = 1.0;
   o.tolerance = 1e-3;
   o.whole_tolerance = 1e-3;
-  o.max_blocks = 6;  // the whole chain at 15.85 rad/s with the input low-pass settles in 5 (to 0.1 %)
+  o.max_blocks = 10;  // the whole chain at 15.85 rad/s with the input low-pass settles in 5-9 blocks (to 0.1 %)
   return o;
 }
 
