@@ -40,6 +40,7 @@ add_library(motioncue_config STATIC
   config/scenario_config.cpp
   config/engine_config.cpp
   config/csv_table.cpp
+  config/drive_limits.cpp
   config/config_paths.cpp
   config/loaders.cpp
 )

@@ -22,6 +22,7 @@ if(MOTIONCUE_BUILD_TESTS)
     dynamics/test_inverse_dynamics.cpp
     config/test_platform_config.cpp
     config/test_csv_table.cpp
+    config/test_input_hardening.cpp
     config/test_cueing_config.cpp
     config/test_engine_config.cpp
     cueing/test_lti_filter.cpp
@@ -65,7 +66,7 @@ if(MOTIONCUE_BUILD_TESTS)
   if(MOTIONCUE_BUILD_DAEMON)
     add_executable(motioncue_daemon_tests daemon/test_state_machine.cpp daemon/test_lockfree.cpp daemon/test_lcm_types.cpp
       daemon/test_input_gate.cpp daemon/test_daemon_security.cpp
-      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp)
+      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_lcm_log.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,
@@ -93,7 +94,7 @@ if(MOTIONCUE_BUILD_TESTS)
   catch_discover_tests(motioncue_alloc_tests TEST_PREFIX "alloc: ")
 
   if(MOTIONCUE_BUILD_APPS)
-    add_executable(motioncue_cli_tests apps/test_cli.cpp apps/test_replay.cpp)
+    add_executable(motioncue_cli_tests apps/test_cli.cpp apps/test_replay.cpp apps/test_replay_hardening.cpp)
     target_link_libraries(motioncue_cli_tests PRIVATE motioncue_test_support)
     target_compile_definitions(motioncue_cli_tests PRIVATE MOTIONCUE_CLI="$<TARGET_FILE:motioncue_cli>")
     add_dependencies(motioncue_cli_tests motioncue_cli motioncue_config_copy)

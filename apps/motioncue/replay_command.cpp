@@ -27,20 +27,22 @@ struct ReplayArgs {
   bool no_figures = false;
   bool quiet = false;
   int jobs = 0;
+  DriveLimits limits;  // the work a drive may ask for (--max-duration-s, --max-ticks)
 };
 
-report::ReplayInput input_for(const std::string& kind, const std::string& path, const EngineConfig& c) {
+report::ReplayInput input_for(const std::string& kind, const std::string& path, const EngineConfig& c,
+                              const DriveLimits& limits) {
   report::ReplayInput in;
   in.source = path;
   in.name = fs::path(path).stem().string();
   if (in.name.empty() || in.name.front() == '.')  // the stem names the report folder
     throw ConfigError(path, 0, "", "the file's name \"" + in.name + "\" cannot name a report folder; rename the file");
   if (kind == "scenario") {
-    const Scenario s = load_scenario(path);
+    const Scenario s = load_scenario(path, c.dt, limits);
     in.name = s.name;
     in.states = scenario_vehicle_states(s, c.vehicle.half_car, c.dt);
   } else {
-    in.states = load_vehicle_csv(path, c.dt);
+    in.states = load_vehicle_csv(path, c.dt, limits);
   }
   return in;
 }
@@ -69,6 +71,12 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   // The daemon's settings of the log's configuration (the engine's come with overrides in `c`).
   const DaemonParams dp = load_daemon_config(engine_config_path(a.engine.config())).daemon;
   const LcmLog log = read_lcm_log(file, dp, c.platform.gravity);
+  if (log.commands.empty())  // before the report folder is made
+    throw ConfigError(file, 0, "",
+                      "holds no actuator command (actuator_command_t on " + dp.actuator_channel + ", " +
+                          std::to_string(log.decode_errors) +
+                          " undecodable events): replaying a log needs the daemon's own commands; record its traffic "
+                          "with lcm-logger while it runs");
   report::ReplayOptions opt;
   opt.out_dir = a.out;
   opt.decimate = a.decimate;
@@ -126,7 +134,7 @@ int run(const ReplayArgs& a) {
   };
   std::vector<Job> jobs;
   for (std::size_t k = 0; k < configs.size(); ++k)
-    for (const auto& [kind, path] : drives) jobs.push_back({k, path, input_for(kind, path, configs[k]), {}});
+    for (const auto& [kind, path] : drives) jobs.push_back({k, path, input_for(kind, path, configs[k], a.limits), {}});
   for (Job& j : jobs) {
     j.dir = fs::path(a.out);
     if (configs.size() > 1) j.dir /= config_folder(configs, j.config);
@@ -144,6 +152,7 @@ int run(const ReplayArgs& a) {
   opt.progress = !a.quiet && single;
   std::vector<report::ReplaySummary> results(jobs.size());
   std::vector<std::string> errors(jobs.size());
+  std::vector<char> bad_input(jobs.size(), 0);  // a ConfigError (exit 2), not a failure of the run (exit 1)
   std::atomic<std::size_t> next{0};
   const unsigned n_threads =
       std::min<unsigned>(unsigned(jobs.size()), a.jobs > 0 ? unsigned(a.jobs) : std::max(1u, std::thread::hardware_concurrency()));
@@ -153,8 +162,11 @@ int run(const ReplayArgs& a) {
         report::ReplayOptions o = opt;
         o.out_dir = jobs[i].dir;
         results[i] = report::run_replay(configs[jobs[i].config], jobs[i].input, o);
+      } catch (const ConfigError& e) {
+        errors[i] = e.what();  // names the file itself
+        bad_input[i] = 1;
       } catch (const std::exception& e) {
-        errors[i] = e.what();
+        errors[i] = jobs[i].source + ": " + e.what();
       }
     }
   };
@@ -162,17 +174,18 @@ int run(const ReplayArgs& a) {
   for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  int failed = 0;
+  int failed = 0, bad = 0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!errors[i].empty()) {
-      std::fprintf(stderr, "motioncue: error: %s: %s\n", jobs[i].source.c_str(), errors[i].c_str());
+      std::fprintf(stderr, "motioncue: error: %s\n", errors[i].c_str());
       ++failed;
+      bad += bad_input[i];
     } else if (!a.quiet) {
       if (configs.size() > 1) std::printf("[%s] ", configs[jobs[i].config].file.string().c_str());
       print_summary(results[i], jobs[i].dir, !a.no_figures);
     }
   }
-  return failed ? 1 : 0;
+  return failed == 0 ? 0 : (bad == failed ? 2 : 1);  // bad input only: 2, like any bad file
 }
 
 }  // namespace
@@ -189,6 +202,12 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   r->add_option("--decimate", a->decimate, "Write every n-th tick to timeseries.csv")->check(CLI::Range(1, 1000000));
   r->add_flag("--no-figures", a->no_figures, "Do not draw the PNG figures");
   r->add_flag("--quiet", a->quiet, "No progress bar and no summary on stdout");
+  r->add_option("--max-duration-s", a->limits.max_duration_s,
+                "Longest drive a scenario or CSV may ask for, in s (default 3600): checked before anything is allocated")
+      ->check(CLI::Range(1e-3, 1e6));
+  r->add_option("--max-ticks", a->limits.max_ticks,
+                "Most engine ticks a drive may ask for (default 3600000, about 400 MB of samples)")
+      ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 40));
   r->add_option("--jobs", a->jobs, "Parallel engines (default: one per core)")->check(CLI::Range(1, 256));
   r->callback([a, &exit_code] { exit_code = run(*a); });
 }

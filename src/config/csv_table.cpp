@@ -1,8 +1,11 @@
 #include "motioncue/config/csv_table.hpp"
 
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
 #include <cstdlib>
+#include <string_view>
+#include <unordered_set>
 
 namespace motioncue {
 namespace {
@@ -44,12 +47,14 @@ CsvTable CsvTable::read(std::istream& in, std::string source) {
   }
   if (t.header_.empty())
     throw ConfigError(t.source_, 0, "", "empty input: expected a header row of column names");
+  // Linear in the header's length (a header of 10^6 columns took 40 min pairwise).
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(t.header_.size());
   for (std::size_t i = 0; i < t.header_.size(); ++i) {
     if (t.header_[i].empty())
       throw ConfigError(t.source_, lineno, "", "header column " + std::to_string(i + 1) + " has no name");
-    for (std::size_t j = 0; j < i; ++j)
-      if (t.header_[j] == t.header_[i])
-        throw ConfigError(t.source_, lineno, t.header_[i], "column name appears twice in the header");
+    if (!seen.insert(t.header_[i]).second)
+      throw ConfigError(t.source_, lineno, t.header_[i], "column name appears twice in the header");
   }
   while (std::getline(in, line)) {
     ++lineno;
@@ -93,7 +98,10 @@ double CsvTable::number(std::size_t row, int column) const {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE) throw bad("is not a number");
+  if (end != s.c_str() + s.size()) throw bad("is not a number");
+  // ERANGE: an overflow (±HUGE_VAL) is refused; an underflow (a subnormal such as 1e-310, or
+  // below the smallest one: 0) is the nearest double, as any other rounding.
+  if (errno == ERANGE && std::abs(v) > DBL_MIN) throw bad("is out of the range of a double (|x| < 1.8e308)");
   if (!std::isfinite(v)) throw bad("is not finite; expected a finite number");
   return v;
 }

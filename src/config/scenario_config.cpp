@@ -9,7 +9,7 @@
 
 namespace motioncue {
 
-Scenario load_scenario(const std::filesystem::path& file) {
+Scenario load_scenario(const std::filesystem::path& file, double dt, const DriveLimits& limits) {
   using io::Range;
   io::TomlFile f(file);
   f.root({});
@@ -28,6 +28,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   const std::string description = sc.optional_string("description").value_or("");
   const std::string m = sc.choice("manoeuvre", {"profile", "double_lane_change", "brake_to_stop"});
   const double duration = sc.number("duration_s", {0.0, 24 * 3600.0, true, false});
+  if (const auto why = drive_span_error(0.0, duration, dt, limits)) sc.fail("duration_s", *why);
   const double v0 = sc.number("initial_speed_mps", Range::closed(0.0, 100.0));
   // Only the manoeuvre's own table may be present.
   for (const char* t : {"profile", "double_lane_change", "brake_to_stop"})
@@ -71,7 +72,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   return s;
 }
 
-std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt) {
+std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt, const DriveLimits& limits) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file.string(), 0, "", "cannot open the file");
   const CsvTable t = CsvTable::read(in, file.string());
@@ -103,6 +104,9 @@ std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, do
                         "row " + std::to_string(r + 1) + ": time " + std::to_string(v.time) +
                             " s is not after the previous row's " + std::to_string(samples[r - 1].time) +
                             " s; time must increase strictly");
+    // The work the drive asks for, checked row by row before the ticks are allocated.
+    if (const auto why = drive_span_error(samples.front().time, v.time, dt, limits, r + 1 == t.rows()))
+      throw ConfigError(file.string(), t.line_of(r), "time_s", "row " + std::to_string(r + 1) + ": " + *why);
   }
   // Linear interpolation at t0 + k·dt.
   std::vector<VehicleState> out;

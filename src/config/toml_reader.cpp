@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -74,6 +75,96 @@ std::string unit_hint(std::string_view key, std::string_view suggestion) {
     return " (the unit is part of the key: this format takes '" + std::string(suggestion) + "')";
   if (!suggestion.empty()) return "; did you mean '" + std::string(suggestion) + "'?";
   return "";
+}
+
+// toml++ 3.3.0 (Debian 12) reaches TOML_UNREACHABLE -- __builtin_unreachable(), undefined
+// behaviour -- in is_non_ascii_horizontal_whitespace() for most code points in U+00A1-U+0499,
+// U+1486-U+187F and U+1C8E-U+2087 (°, ², µ, é, –, ’, …) wherever it asks whether a
+// character is whitespace: after a bare key (`x° = 1`), after a value, and after a
+// line-ending backslash in a multi-line basic string (marzer/tomlplusplus#190, fixed in 3.4).
+// TOML 1.0 allows non-ASCII only inside strings and comments, so before toml++ sees a file
+// this refuses every non-ASCII byte outside them, and one right after a backslash and
+// whitespace inside a basic string (never valid there). Comments and string contents stay
+// free to use any UTF-8. Returns the 1-based line and column of the first such byte, or 0.
+std::pair<int, int> toml_unsafe_non_ascii(std::string_view d) {
+  enum { Normal, Comment, Basic, MlBasic, Literal, MlLiteral } st = Normal;
+  int line = 1;
+  std::size_t line_start = 0;
+  const auto at = [&](std::size_t i) { return std::pair<int, int>(line, int(i - line_start) + 1); };
+  const auto quotes = [&](std::size_t i, char q) {
+    std::size_t n = 0;
+    while (i + n < d.size() && d[i + n] == q) ++n;
+    return n;
+  };
+  const std::size_t bom = d.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // toml++ skips a UTF-8 byte-order mark
+  for (std::size_t i = bom; i < d.size(); ++i) {
+    const char c = d[i];
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      if (st == Comment || st == Basic || st == Literal) st = Normal;  // (an open one-line string: toml++'s error)
+      continue;
+    }
+    switch (st) {
+      case Normal:
+        if (static_cast<unsigned char>(c) >= 0x80) return at(i);
+        if (c == '#') {
+          st = Comment;
+        } else if (c == '"' || c == '\'') {
+          const std::size_t n = quotes(i, c);
+          if (n >= 3) {
+            st = c == '"' ? MlBasic : MlLiteral;
+            i += 2;
+          } else if (n == 2) {
+            ++i;  // an empty string
+          } else {
+            st = c == '"' ? Basic : Literal;
+          }
+        }
+        break;
+      case Comment: break;
+      case Literal:
+        if (c == '\'') st = Normal;
+        break;
+      case MlLiteral:
+      case MlBasic: {
+        const char q = st == MlBasic ? '"' : '\'';
+        if (st == MlBasic && c == '\\') goto escape;
+        if (c == q) {
+          const std::size_t n = quotes(i, q);
+          if (n >= 3) {  // the closing delimiter, after up to two quotes of the content
+            st = Normal;
+            i += n - 1;
+          }
+        }
+        break;
+      }
+      case Basic:
+        if (c == '"') st = Normal;
+        if (c == '\\') goto escape;
+        break;
+    }
+    continue;
+  escape:
+    // After a backslash: an escaped character (one byte; \uXXXX are ASCII), or whitespace
+    // up to a line end (line-ending backslash): what follows the whitespace must be ASCII.
+    if (i + 1 < d.size() && (d[i + 1] == ' ' || d[i + 1] == '\t' || d[i + 1] == '\r' || d[i + 1] == '\n')) {
+      std::size_t j = i + 1;
+      while (j < d.size() && (d[j] == ' ' || d[j] == '\t' || d[j] == '\r' || d[j] == '\n')) {
+        if (d[j] == '\n') {
+          ++line;
+          line_start = j + 1;
+        }
+        ++j;
+      }
+      if (j < d.size() && static_cast<unsigned char>(d[j]) >= 0x80) return at(j);
+      i = j - 1;
+    } else {
+      if (i + 1 < d.size() && static_cast<unsigned char>(d[i + 1]) >= 0x80) return at(i + 1);  // never an escape
+      ++i;
+    }
+  }
+  return {0, 0};
 }
 
 }  // namespace
@@ -174,8 +265,25 @@ TomlFile::TomlFile(const std::filesystem::path& path) : path_(path.string()), im
     std::lock_guard<std::mutex> g(parse_mutex);
     ++parse_counts()[std::filesystem::absolute(path).lexically_normal().string()];
   }
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      delete impl_;
+      throw ConfigError(path_, 0, "", "cannot open the file");
+    }
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  if (const auto [line, column] = toml_unsafe_non_ascii(text); line > 0) {
+    delete impl_;
+    throw ConfigError(path_, line, "",
+                      "TOML syntax error: a non-ASCII character at column " + std::to_string(column) +
+                          " outside a string or a comment (bare keys are A-Z a-z 0-9 _ -; quote a key such as \"x°\")");
+  }
   try {
-    impl_->root = toml::parse_file(path_);
+    impl_->root = toml::parse(text, path_);
   } catch (const toml::parse_error& e) {
     const int line = int(e.source().begin.line);
     const std::string what(e.description());

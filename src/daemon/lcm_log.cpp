@@ -1,10 +1,11 @@
 #include "motioncue/daemon/lcm_log.hpp"
 
-#include <lcm/eventlog.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <istream>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -65,33 +66,104 @@ std::optional<VehicleState> decode_vehicle_state(const void* data, int size, dou
 }
 }  // namespace
 
-LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
-  if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
-  lcm_eventlog_t* log = lcm_eventlog_create(file.c_str(), "r");
-  if (!log) throw ConfigError(file.string(), 0, "", "cannot open as an LCM log");
+namespace {
+// lcm-logger's file format (LCM's eventlog.c; every integer big-endian): per event a 28-byte
+// header -- magic 0xEDA1DA01 (u32), event number (i64), timestamp (i64, us), channel length
+// (i32), data length (i32) -- then the channel name (no NUL) and the data. Read here instead
+// of lcm_eventlog_read_next_event: LCM 1.3.1 allocates whatever a header claims
+// (calloc(datalen + 1), unchecked) and drops a truncated last event silently. Every header
+// is checked against the bytes that are left before anything is read or allocated.
+constexpr std::uint32_t kEventlogMagic = 0xEDA1DA01u;
+constexpr std::size_t kEventHeader = 28;
+constexpr std::int64_t kMaxChannel = 255;  // LCM's own limit is 63; generous for other tools
+// Our messages are fixed-size and small; an event of one of our channels larger than this
+// is not ours (counted as undecodable, skipped unread). Other channels' events are skipped
+// whatever their size.
+constexpr std::int64_t kMaxOwnEvent = 64 * 1024;
+
+std::uint64_t be(const unsigned char* p, int n) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v = v << 8 | p[i];
+  return v;
+}
+}  // namespace
+
+LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonParams& params, double gravity) {
+  in.seekg(0, std::ios::end);
+  const std::streamoff size_or_error = in.tellg();
+  if (size_or_error < 0) throw ConfigError(source, 0, "", "cannot read as an LCM log");
+  const std::uint64_t size = std::uint64_t(size_or_error);
+  in.seekg(0, std::ios::beg);
+  const auto fail = [&](std::uint64_t offset, const std::string& what) {
+    return ConfigError(source, 0, "", "byte offset " + std::to_string(offset) + ": " + what);
+  };
   LcmLog out;
   long events = 0;
-  while (lcm_eventlog_event_t* e = lcm_eventlog_read_next_event(log)) {
+  std::uint64_t at = 0;
+  std::string channel;
+  std::vector<unsigned char> data;
+  while (at < size) {
+    const std::uint64_t left = size - at;
+    if (left < kEventHeader)
+      throw fail(at, "the last event is cut short: " + std::to_string(left) + " bytes where an event header has " +
+                         std::to_string(kEventHeader) + " (a truncated log; `truncate -s " + std::to_string(at) +
+                         "` keeps the " + std::to_string(events) + " complete events)");
+    unsigned char h[kEventHeader];
+    if (!in.read(reinterpret_cast<char*>(h), kEventHeader)) throw fail(at, "read error");
+    if (be(h, 4) != kEventlogMagic)
+      throw fail(at, events == 0 ? "not an LCM log (no event magic 0xEDA1DA01)"
+                                 : "no event magic 0xEDA1DA01 after event " + std::to_string(events) +
+                                       ": the log is corrupt from here");
+    const std::int64_t channellen = std::int32_t(std::uint32_t(be(h + 20, 4)));
+    const std::int64_t datalen = std::int32_t(std::uint32_t(be(h + 24, 4)));
+    if (channellen <= 0 || channellen > kMaxChannel)
+      throw fail(at, "event " + std::to_string(events + 1) + " claims a channel name of " + std::to_string(channellen) +
+                         " bytes; must be 1-" + std::to_string(kMaxChannel));
+    if (datalen < 0)
+      throw fail(at, "event " + std::to_string(events + 1) + " claims " + std::to_string(datalen) + " bytes of data");
+    if (std::uint64_t(channellen + datalen) > left - kEventHeader)
+      throw fail(at, "event " + std::to_string(events + 1) + " is cut short: its header claims a channel name of " +
+                         std::to_string(channellen) + " bytes and " + std::to_string(datalen) + " bytes of data, the file has " +
+                         std::to_string(left - kEventHeader) + " more (a truncated log; `truncate -s " +
+                         std::to_string(at) + "` keeps the " + std::to_string(events) + " complete events)");
+    channel.resize(std::size_t(channellen));
+    if (!in.read(channel.data(), channellen)) throw fail(at, "read error");
     ++events;
-    const std::string channel(e->channel, std::size_t(e->channellen));
-    if (channel == params.vehicle_channel) {
+    const bool vehicle = channel == params.vehicle_channel, actuator = channel == params.actuator_channel,
+               feedback = channel == params.feedback_channel && out.commands.empty();
+    at += kEventHeader + std::uint64_t(channellen + datalen);
+    if (!(vehicle || actuator || feedback)) {
+      in.seekg(std::streamoff(at), std::ios::beg);  // not ours: skipped unread, whatever its size
+      continue;
+    }
+    if (datalen > kMaxOwnEvent) {
+      ++out.decode_errors;
+      in.seekg(std::streamoff(at), std::ios::beg);
+      continue;
+    }
+    data.resize(std::size_t(datalen));
+    if (!in.read(reinterpret_cast<char*>(data.data()), datalen)) throw fail(at, "read error");
+    const int n = int(datalen);
+    if (vehicle) {
       std::int64_t seq = 0;
-      if (const auto v = decode_vehicle_state(e->data, int(e->datalen), gravity, seq))
+      if (const auto v = decode_vehicle_state(data.data(), n, gravity, seq))
         out.samples.emplace(seq, *v);  // the first of duplicates, as the daemon accepted it
       else
         ++out.decode_errors;
-    } else if (channel == params.feedback_channel && out.commands.empty()) {
+    } else if (feedback) {
       // The actual lengths the daemon started from (startup "feedback"): the last before
       // its first command.
       actuator_feedback_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen) && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
+      if (m.decode(data.data(), 0, n) == n && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
         LegVector L;
         for (int i = 0; i < int(kLegs); ++i) L[i] = m.length_m[i];
         out.start_lengths = L;
       }
-    } else if (channel == params.actuator_channel) {
+    } else {
       actuator_command_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen)) {
+      const bool known_state = m.state >= std::int8_t(BaseState::Parked) && m.state <= std::int8_t(BaseState::Starting);
+      if (m.decode(data.data(), 0, n) == n && known_state && std::isfinite(m.cue_gain) && m.cue_gain >= 0.0 &&
+          m.cue_gain <= 1.0) {
         LoggedCommand c;
         c.tick = m.tick;
         c.input_seq = m.input_seq;
@@ -110,11 +182,16 @@ LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& param
         ++out.decode_errors;
       }
     }
-    lcm_eventlog_free_event(e);
   }
-  lcm_eventlog_destroy(log);
-  if (events == 0) throw ConfigError(file.string(), 0, "", "is empty or not an LCM log");
+  if (events == 0) throw ConfigError(source, 0, "", "is empty: not an LCM log");
   return out;
+}
+
+LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
+  if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file.string(), 0, "", "cannot open the LCM log");
+  return read_lcm_log(in, file.string(), params, gravity);
 }
 
 LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
@@ -125,9 +202,20 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
   if (log.start_lengths && (first == BaseState::Parking || first == BaseState::Fault)) core.start_at(*log.start_lengths);
   VehicleState held;
   bool have = false;
-  std::int64_t prev_tick = log.commands.front().tick - 1;
+  bool first_tick = true;
+  std::int64_t prev_tick = 0;
   for (const LoggedCommand& c : log.commands) {
-    if (c.tick != prev_tick + 1) r.tick_gaps += std::abs(c.tick - prev_tick - 1);
+    // Ticks missing (or repeated, or going back) between consecutive commands: the distance
+    // |tick - (prev + 1)| computed in unsigned arithmetic (a crafted log's ticks span the
+    // whole int64 range), the count saturating.
+    if (!first_tick) {
+      const std::uint64_t next = std::uint64_t(prev_tick) + 1u, t = std::uint64_t(c.tick);
+      const bool after = c.tick > prev_tick;  // then prev + 1 <= tick fits in int64
+      const std::uint64_t d = after ? t - next : next - t;
+      const auto room = std::uint64_t(std::numeric_limits<long>::max() - r.tick_gaps);
+      r.tick_gaps = d >= room ? std::numeric_limits<long>::max() : r.tick_gaps + long(d);
+    }
+    first_tick = false;
     prev_tick = c.tick;
     if (c.input_seq >= 0) {
       const auto it = log.samples.find(c.input_seq);
@@ -153,20 +241,6 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
     if (each) each(o, took);
   }
   return r;
-}
-
-std::vector<VehicleState> log_vehicle_states(const LcmLog& log, double dt) {
-  // Sample and hold at the engine tick, on the senders' clock.
-  std::vector<VehicleState> out;
-  if (log.samples.empty()) return out;
-  const double t0 = log.samples.begin()->second.time, t1 = log.samples.rbegin()->second.time;
-  auto it = log.samples.begin();
-  for (long k = 1; t0 + double(k) * dt <= t1; ++k) {
-    const double t = t0 + double(k) * dt;
-    while (std::next(it) != log.samples.end() && std::next(it)->second.time <= t) ++it;
-    out.push_back(it->second);
-  }
-  return out;
 }
 
 }  // namespace motioncue

@@ -189,8 +189,10 @@ void Daemon::Impl::handle_command(const std::uint8_t* data, std::size_t size, st
   if (!sender_allowed) {
     c.preresult = platform_status_t::REJECTED_SOURCE;
   } else if (auth.enabled() && (!auth.verify(dp.command_channel.c_str(), data, size) ||
-                                !(std::abs(double(m.utime - wall_utime())) <= dp.command_max_age * 1e6))) {
-    c.preresult = platform_status_t::REJECTED_AUTH;  // a wrong tag, or an old command replayed
+                                !(std::abs(double(m.utime) - double(wall_utime())) <= dp.command_max_age * 1e6))) {
+    // A wrong tag, or an old command replayed (the age in double: utime is the sender's,
+    // any int64, and the difference of two may overflow).
+    c.preresult = platform_status_t::REJECTED_AUTH;
   } else {
     // A client resends a command until it sees the acknowledgement: a recent id is not
     // executed again (its acknowledgement is already in the status).

@@ -394,3 +394,31 @@ TEST_CASE("daemon: a signed command replayed after command_max_age_s is refused"
   h.publish(h.dp.command_channel, c);
   CHECK(h.wait_ack(99) == int(St::REJECTED_AUTH));
 }
+
+// Issue 20: the arithmetic on a sender's int64 fields has no overflow (undefined behaviour
+// the ASan+UBSan build stops at; the Release build wrapped silently): seq INT64_MIN and
+// INT64_MAX in turn, and signed commands whose utime is INT64_MIN or INT64_MAX (their age,
+// utime − now, overflowed int64).
+TEST_CASE("daemon: seq INT64_MIN and INT64_MAX in turn, and signed commands stamped INT64_MIN or INT64_MAX, are refused without overflow",
+          "[daemon][memq][session][auth]") {
+  HarnessOptions o;
+  o.auth_key = std::string(32, '\x33');
+  DaemonHarness h(o);
+  h.feed(weave);
+  REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5 && s.state == int(St::PARKED); }));
+  for (int i = 0; i < 4; ++i)
+    for (const std::int64_t spoof : {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()})
+      h.publish(h.dp.vehicle_channel, DaemonHarness::sample(spoof, 0.0, 30.0));
+  std::int64_t id = 500;
+  for (const std::int64_t stamp : {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()}) {
+    engine_command_t c{};
+    c.command = engine_command_t::ENGAGE;
+    c.command_id = ++id;
+    c.utime = stamp;
+    h.publish(h.dp.command_channel, c);
+    CHECK(h.wait_ack(id) == int(St::REJECTED_AUTH));
+  }
+  INFO(h.describe());
+  CHECK(h.last_status().state == int(St::PARKED));
+  CHECK(h.last_status().inputs_out_of_order >= 1);
+}

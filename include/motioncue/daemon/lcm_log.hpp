@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <istream>
 #include <map>
 #include <optional>
 #include <string>
@@ -38,7 +39,14 @@ struct LcmLog {
 /// states of today's vehicle_state_t and of round 1's (package motioncue_v1, the fingerprint
 /// before the round-2 schema change) are both read; a specific force is turned into the
 /// acceleration with `gravity` (m/s²).
+/// The file is read with our own reader of lcm-logger's format (not LCM's, which allocates
+/// what a header claims): every event header is checked against the bytes left before
+/// anything is read, events of other channels are skipped unread, and a truncated or corrupt
+/// log is a ConfigError naming the byte offset. Commands with an unknown motion-base state
+/// or a cue gain outside [0, 1] are undecodable (counted in decode_errors).
 LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity = 9.81);
+/// The same from a stream (seekable); `source` names it in messages.
+LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonParams& params, double gravity = 9.81);
 
 struct LogReplayResult {
   long ticks = 0;            ///< commands replayed
@@ -53,9 +61,5 @@ struct LogReplayResult {
 /// output and the wall time its tick took (s).
 LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
                                const std::function<void(const EngineOutput&, double)>& each = {});
-
-/// The vehicle samples of a log in seq order (for the plain engine replay of a log without
-/// actuator commands).
-std::vector<VehicleState> log_vehicle_states(const LcmLog& log, double dt);
 
 }  // namespace motioncue

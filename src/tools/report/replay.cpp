@@ -1,5 +1,6 @@
 #include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/hydraulics/capacity_monitor.hpp"
+#include "motioncue/param_error.hpp"
 #include "motioncue/platform_model.hpp"
 #include "motioncue/tools/replay.hpp"
 
@@ -282,7 +283,7 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
 }
 
 ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
-  if (input.states.empty()) throw std::runtime_error(input.source + ": no vehicle samples to replay");
+  if (input.states.empty()) throw ConfigError(input.source, 0, "", "no vehicle samples to replay");
   ReplayRecorder rec(config, input.name, input.source, input.states.size(), options);
   Engine engine(config);
   if (MpcCueing* mpc = engine.mpc(); mpc && config.mpc.prediction == MpcPrediction::Preview) {
