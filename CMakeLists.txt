@@ -47,6 +47,26 @@ if(MOTIONCUE_BUILD_DAEMON)
   find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)
 endif()
 
+# ---- sanitizers and fuzzing (issue 20; docs/testing.md) ----------------------------
+# scripts/setup.sh builds a second tree, build/sanitize, with Clang, ASan+UBSan and the
+# libFuzzer harnesses; scripts/sanitize.sh tsan a third with ThreadSanitizer.
+set(MOTIONCUE_SANITIZE "" CACHE STRING "Sanitizers for the whole tree: address,undefined or thread (empty: none)")
+if(MOTIONCUE_SANITIZE)
+  # Every finding stops the program (no recovery), with usable stack traces.
+  add_compile_options(-fsanitize=${MOTIONCUE_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MOTIONCUE_SANITIZE})
+endif()
+option(MOTIONCUE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (Clang; everything gets -fsanitize=fuzzer-no-link)" OFF)
+if(MOTIONCUE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MOTIONCUE_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# The sanitizer tree's location, given to the main tree by scripts/setup.sh: its ASan+UBSan
+# unit tests and a bounded run of every fuzz harness become tests of this tree's ctest.
+set(MOTIONCUE_SANITIZER_BUILD_DIR "" CACHE PATH "The ASan+UBSan+libFuzzer tree whose tests this tree's ctest runs")
+
 add_library(motioncue_warnings INTERFACE)
 target_compile_options(motioncue_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>

@@ -6,6 +6,9 @@
 #   scripts/setup.sh            install what is missing, configure, build
 #   MOTIONCUE_BUILD_DIR=dir     build somewhere else (default: build)
 #   MOTIONCUE_SKIP_APT=1        do not touch the system packages
+#   MOTIONCUE_SANITIZERS=0      skip the sanitizer tree (build/sanitize: Clang, ASan+UBSan, the
+#                               fuzz harnesses; ctest then has no sanitizer or fuzz tests).
+#                               CI builds it: it is part of the README's test command.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -27,6 +30,8 @@ packages=(
   iproute2                                  # ip: the multicast route on lo for the UDP tests
   gnuplot-nox                               # figures (PNG via pngcairo)
   python3 python3-venv                      # LCM test client (venv with lcm==1.5.3)
+  clang libclang-rt-14-dev                  # Clang 14 and its runtimes: ASan+UBSan, TSan, libFuzzer (docs/testing.md)
+  libomp-14-dev                             # OpenMP for Clang: SUNDIALS's CMake config requires it
 )
 if [[ "${MOTIONCUE_SKIP_APT:-0}" != 1 ]]; then
   missing=()
@@ -121,9 +126,30 @@ generator=()
 if [[ ! -f "$build_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
   generator=(-G Ninja)
 fi
+san_dir=""
+[[ "${MOTIONCUE_SANITIZERS:-1}" != 0 ]] && san_dir="$build_dir/sanitize"
 say "configuring $build_dir"
-cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
+cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" \
+  -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" -DMOTIONCUE_SANITIZER_BUILD_DIR="$san_dir" >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
 say "building with $jobs jobs"
 cmake --build "$build_dir" --parallel "$jobs"
 say "built: $build_dir/bin"
+
+# ---- the sanitizer tree: ASan+UBSan unit tests and the libFuzzer harnesses (Clang) -------
+# ctest in $build_dir runs its unit tests and each harness for a bounded time (docs/testing.md).
+if [[ -n "$san_dir" ]]; then
+  san_generator=()
+  if [[ ! -f "$san_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
+    san_generator=(-G Ninja)
+  fi
+  say "configuring $san_dir (clang, ASan+UBSan, libFuzzer harnesses)"
+  cmake -S "$here" -B "$san_dir" "${san_generator[@]}" -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_C_FLAGS_SANITIZE="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only" \
+    -DMOTIONCUE_SANITIZE=address,undefined -DMOTIONCUE_FUZZ=ON -DMOTIONCUE_BUILD_BENCHMARKS=OFF \
+    -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
+  say "building $san_dir with $jobs jobs"
+  cmake --build "$san_dir" --parallel "$jobs"
+  say "built: $san_dir/bin (sanitized tests, fuzz_* harnesses)"
+fi

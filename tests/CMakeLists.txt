@@ -83,7 +83,13 @@ if(MOTIONCUE_BUILD_TESTS)
     set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon)
   endif()
 
-  # Allocation tests: their own binary, with malloc and operator new interposed.
+  # Allocation tests: their own binary, with malloc and operator new interposed. Not in a
+  # sanitizer build, by design: ASan and TSan replace malloc themselves, and the counting
+  # replacement runs during the sanitizer runtime's start-up, before it can serve it (the
+  # process dies before main). They run in every normal build (Release: what ships).
+  if(MOTIONCUE_SANITIZE)
+    message(STATUS "motioncue: allocation tests not built (MOTIONCUE_SANITIZE=${MOTIONCUE_SANITIZE} replaces malloc)")
+  else()
   add_executable(motioncue_alloc_tests test_no_allocation.cpp support/alloc_counter.cpp
     hydraulics/test_plant_no_allocation.cpp)
   target_link_libraries(motioncue_alloc_tests PRIVATE motioncue_test_support)
@@ -92,6 +98,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_link_libraries(motioncue_alloc_tests PRIVATE motioncue_daemon)
   endif()
   catch_discover_tests(motioncue_alloc_tests TEST_PREFIX "alloc: ")
+  endif()
 
   if(MOTIONCUE_BUILD_APPS)
     add_executable(motioncue_cli_tests apps/test_cli.cpp apps/test_replay.cpp apps/test_replay_hardening.cpp)
@@ -163,4 +170,28 @@ endif()
 if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
   add_test(NAME example_vendor_loop COMMAND motioncue_example_vendor_loop)
   set_tests_properties(example_vendor_loop PROPERTIES PASS_REGULAR_EXPRESSION "t = 3.000 s")
+endif()
+
+# ---- fuzzing and the sanitizer tree (issue 20; docs/testing.md) -------------------------
+if(MOTIONCUE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
+  # The unit tests built with ASan+UBSan (Clang, -O1) in the sanitizer tree: every Catch2 test
+  # of that tree but those that are not unit tests (labels: the UDP and fault-injection runs,
+  # the baseline, install, benchmarks; and the allocation tests, not built there).
+  add_test(NAME sanitizers_asan_ubsan_unit_tests
+           COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${MOTIONCUE_SANITIZER_BUILD_DIR} --output-on-failure -j2
+                   -LE "^(daemon|regression|install|benchmark)$")
+  set_tests_properties(sanitizers_asan_ubsan_unit_tests PROPERTIES TIMEOUT 1500 LABELS sanitizers)
+  # Every fuzz harness for a bounded time on its seeds (a crash, a sanitizer finding, a leak or
+  # a non-ConfigError exception fails the test; the input is kept under
+  # <sanitizer tree>/fuzz/artifacts). MOTIONCUE_FUZZ_SECONDS: the time of each.
+  set(MOTIONCUE_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz harness runs in ctest")
+  include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/harnesses.cmake)
+  foreach(h ${MOTIONCUE_FUZZ_NAMES})
+    add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${MOTIONCUE_SANITIZER_BUILD_DIR} ${h}
+                                    ${MOTIONCUE_FUZZ_SECONDS})
+    set_tests_properties(fuzz_${h} PROPERTIES TIMEOUT 600 LABELS fuzz)
+  endforeach()
 endif()

@@ -1,0 +1,17 @@
+// libFuzzer harness of the recorded-drive reader: the input is a CSV file, read by
+// load_vehicle_csv (CsvTable, the column and time checks, the drive limits, the
+// interpolation at the engine tick). Bad input must end in a ConfigError.
+#include "fuzz_support.hpp"
+
+#include "motioncue/config/scenario_config.hpp"
+
+using namespace motioncue;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > 256 * 1024) return -1;
+  const auto f = fuzz::write_input("input.csv", data, size);
+  DriveLimits limits;
+  limits.max_ticks = 200000;  // 200 s at 1 kHz: enough for any small input's shape, and fast
+  fuzz::expect_config_errors_only([&] { (void)load_vehicle_csv(f, 1e-3, limits); });
+  return 0;
+}
