@@ -161,9 +161,9 @@ LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonPar
       }
     } else {
       actuator_command_t m{};
+      const bool decoded = m.decode(data.data(), 0, n) == n;
       const bool known_state = m.state >= std::int8_t(BaseState::Parked) && m.state <= std::int8_t(BaseState::Starting);
-      if (m.decode(data.data(), 0, n) == n && known_state && std::isfinite(m.cue_gain) && m.cue_gain >= 0.0 &&
-          m.cue_gain <= 1.0) {
+      if (decoded && known_state && std::isfinite(m.cue_gain) && m.cue_gain >= 0.0 && m.cue_gain <= 1.0) {
         LoggedCommand c;
         c.tick = m.tick;
         c.input_seq = m.input_seq;
