@@ -112,7 +112,7 @@ if(MOTIONCUE_BUILD_DAEMON)
   add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp
                                       daemon/daemon.cpp daemon/receive_thread.cpp daemon/udp_receiver.cpp
                                       daemon/realtime_thread.cpp daemon/publish_thread.cpp daemon/message_auth.cpp
-                                      daemon/lcm_log.cpp)
+                                      daemon/lcm_log.cpp daemon/lcm_eventlog_reader.cpp)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(motioncue_daemon PUBLIC motioncue_core motioncue_config motioncue_tools motioncue_lcmtypes
                         Threads::Threads PRIVATE OpenSSL::Crypto motioncue_warnings)

@@ -1,5 +1,7 @@
 #include "motioncue/daemon/lcm_log.hpp"
 
+#include "motioncue/daemon/lcm_eventlog_reader.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -66,84 +68,26 @@ std::optional<VehicleState> decode_vehicle_state(const void* data, int size, dou
 }
 }  // namespace
 
-namespace {
-// lcm-logger's file format (LCM's eventlog.c; every integer big-endian): per event a 28-byte
-// header -- magic 0xEDA1DA01 (u32), event number (i64), timestamp (i64, us), channel length
-// (i32), data length (i32) -- then the channel name (no NUL) and the data. Read here instead
-// of lcm_eventlog_read_next_event: LCM 1.3.1 allocates whatever a header claims
-// (calloc(datalen + 1), unchecked) and drops a truncated last event silently. Every header
-// is checked against the bytes that are left before anything is read or allocated.
-constexpr std::uint32_t kEventlogMagic = 0xEDA1DA01u;
-constexpr std::size_t kEventHeader = 28;
-constexpr std::int64_t kMaxChannel = 255;  // LCM's own limit is 63; generous for other tools
-// Our messages are fixed-size and small; an event of one of our channels larger than this
-// is not ours (counted as undecodable, skipped unread). Other channels' events are skipped
-// whatever their size.
-constexpr std::int64_t kMaxOwnEvent = 64 * 1024;
-
-std::uint64_t be(const unsigned char* p, int n) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < n; ++i) v = v << 8 | p[i];
-  return v;
-}
-}  // namespace
-
 LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonParams& params, double gravity) {
-  in.seekg(0, std::ios::end);
-  const std::streamoff size_or_error = in.tellg();
-  if (size_or_error < 0) throw ConfigError(source, 0, "", "cannot read as an LCM log");
-  const std::uint64_t size = std::uint64_t(size_or_error);
-  in.seekg(0, std::ios::beg);
-  const auto fail = [&](std::uint64_t offset, const std::string& what) {
-    return ConfigError(source, 0, "", "byte offset " + std::to_string(offset) + ": " + what);
-  };
+  LcmEventlogReader reader(in, source);
   LcmLog out;
-  long events = 0;
-  std::uint64_t at = 0;
-  std::string channel;
-  std::vector<unsigned char> data;
-  while (at < size) {
-    const std::uint64_t left = size - at;
-    if (left < kEventHeader)
-      throw fail(at, "the last event is cut short: " + std::to_string(left) + " bytes where an event header has " +
-                         std::to_string(kEventHeader) + " (a truncated log; `truncate -s " + std::to_string(at) +
-                         "` keeps the " + std::to_string(events) + " complete events)");
-    unsigned char h[kEventHeader];
-    if (!in.read(reinterpret_cast<char*>(h), kEventHeader)) throw fail(at, "read error");
-    if (be(h, 4) != kEventlogMagic)
-      throw fail(at, events == 0 ? "not an LCM log (no event magic 0xEDA1DA01)"
-                                 : "no event magic 0xEDA1DA01 after event " + std::to_string(events) +
-                                       ": the log is corrupt from here");
-    const std::int64_t channellen = std::int32_t(std::uint32_t(be(h + 20, 4)));
-    const std::int64_t datalen = std::int32_t(std::uint32_t(be(h + 24, 4)));
-    if (channellen <= 0 || channellen > kMaxChannel)
-      throw fail(at, "event " + std::to_string(events + 1) + " claims a channel name of " + std::to_string(channellen) +
-                         " bytes; must be 1-" + std::to_string(kMaxChannel));
-    if (datalen < 0)
-      throw fail(at, "event " + std::to_string(events + 1) + " claims " + std::to_string(datalen) + " bytes of data");
-    if (std::uint64_t(channellen + datalen) > left - kEventHeader)
-      throw fail(at, "event " + std::to_string(events + 1) + " is cut short: its header claims a channel name of " +
-                         std::to_string(channellen) + " bytes and " + std::to_string(datalen) + " bytes of data, the file has " +
-                         std::to_string(left - kEventHeader) + " more (a truncated log; `truncate -s " +
-                         std::to_string(at) + "` keeps the " + std::to_string(events) + " complete events)");
-    channel.resize(std::size_t(channellen));
-    if (!in.read(channel.data(), channellen)) throw fail(at, "read error");
-    ++events;
-    const bool vehicle = channel == params.vehicle_channel, actuator = channel == params.actuator_channel,
-               feedback = channel == params.feedback_channel && out.commands.empty();
-    at += kEventHeader + std::uint64_t(channellen + datalen);
-    if (!(vehicle || actuator || feedback)) {
-      in.seekg(std::streamoff(at), std::ios::beg);  // not ours: skipped unread, whatever its size
-      continue;
-    }
-    if (datalen > kMaxOwnEvent) {
+  LcmEventlogReader::Event e;
+  const auto ours = [&](const std::string& c) {
+    return c == params.vehicle_channel || c == params.actuator_channel ||
+           (c == params.feedback_channel && out.commands.empty());
+  };
+  // Our messages are fixed-size and under 1 KiB: an event of our channels larger than 64 KiB
+  // is not one of them (skipped unread, undecodable). Other channels are skipped unread.
+  while (reader.next(e, ours, 64 * 1024)) {
+    const bool vehicle = e.channel == params.vehicle_channel, actuator = e.channel == params.actuator_channel,
+               feedback = e.channel == params.feedback_channel && out.commands.empty();
+    if (!(vehicle || actuator || feedback)) continue;
+    if (e.skipped) {
       ++out.decode_errors;
-      in.seekg(std::streamoff(at), std::ios::beg);
       continue;
     }
-    data.resize(std::size_t(datalen));
-    if (!in.read(reinterpret_cast<char*>(data.data()), datalen)) throw fail(at, "read error");
-    const int n = int(datalen);
+    const std::vector<unsigned char>& data = e.data;
+    const int n = int(data.size());
     if (vehicle) {
       std::int64_t seq = 0;
       if (const auto v = decode_vehicle_state(data.data(), n, gravity, seq))
@@ -183,7 +127,7 @@ LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonPar
       }
     }
   }
-  if (events == 0) throw ConfigError(source, 0, "", "is empty: not an LCM log");
+  if (reader.events() == 0) throw ConfigError(source, 0, "", "is empty: not an LCM log");
   return out;
 }
 
