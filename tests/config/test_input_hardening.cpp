@@ -34,7 +34,10 @@ ConfigError csv_error(const std::string& text, double dt, const DriveLimits& lim
   const fs::path f = dir.path / "drive.csv";
   test::write_file(f, text);
   try {
-    (void)load_vehicle_csv(f, dt, limits);
+    VehicleCsvOptions o;
+    o.limits = limits;
+    o.max_sample_gap = 1e300;  // the sample-gap check (issue 15) aside: the drive's limits are under test
+    (void)load_vehicle_csv(f, dt, o);
   } catch (const ConfigError& e) {
     CHECK(e.file() == f.string());
     return e;
