@@ -32,7 +32,7 @@ motioncue_fuzz(vehicle_config   SOURCES ${_toml} LOADER 4 LIBS motioncue::config
 motioncue_fuzz(servo_config     SOURCES ${_toml} LOADER 5 LIBS motioncue::config SEEDS config/servo)
 motioncue_fuzz(scenario         SOURCES ${_toml} LOADER 6 LIBS motioncue::config SEEDS config/scenarios)
 motioncue_fuzz(engine_config    SOURCES ${_toml} LOADER 7 LIBS motioncue::config SEEDS config)
-motioncue_fuzz(csv              SOURCES fuzz_csv.cpp LIBS motioncue::config)
+motioncue_fuzz(csv              SOURCES fuzz_csv.cpp LIBS motioncue::config SEEDS config/drives)
 if(MOTIONCUE_BUILD_DAEMON)
   motioncue_fuzz(daemon_config  SOURCES ${_toml} LOADER 8 LIBS motioncue_daemon SEEDS config)
   motioncue_fuzz(lcm_log        SOURCES fuzz_lcm_log.cpp LIBS motioncue_daemon)

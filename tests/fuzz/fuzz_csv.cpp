@@ -10,8 +10,10 @@ using namespace motioncue;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 256 * 1024) return -1;
   const auto f = fuzz::write_input("input.csv", data, size);
-  DriveLimits limits;
-  limits.max_ticks = 200000;  // 200 s at 1 kHz: enough for any small input's shape, and fast
-  fuzz::expect_config_errors_only([&] { (void)load_vehicle_csv(f, 1e-3, limits); });
+  VehicleCsvOptions o;
+  o.max_sample_gap = 1e3;      // longer than the default 0.25 s: the interpolation of sparse inputs is reached too
+  o.limits.max_ticks = 200000;  // 200 s at 1 kHz: enough for any small input's shape, and fast
+  std::vector<std::string> warnings;
+  fuzz::expect_config_errors_only([&] { (void)load_vehicle_csv(f, 1e-3, o, &warnings); });
   return 0;
 }
