@@ -9,7 +9,10 @@ set -euo pipefail
 build=$1 name=$2 seconds=$3 corpus=${4:-}
 bin="$build/bin/fuzz_$name"
 [[ -x "$bin" ]] || { echo "fuzz: $bin is not built (scripts/setup.sh builds the sanitizer tree)" >&2; exit 1; }
-mapfile -t seeds < "$build/fuzz/$name.seeds"
+seeds=()
+while IFS= read -r d; do
+  [[ -n "$d" && -d "$d" ]] && seeds+=("$d")  # (an empty corpus folder is not in git)
+done < "$build/fuzz/$name.seeds"
 artifacts="$build/fuzz/artifacts"
 mkdir -p "$artifacts"
 tmp=""
