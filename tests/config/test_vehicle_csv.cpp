@@ -53,7 +53,7 @@ void write_both(const fs::path& acc, const fs::path& sf, double t_end, double st
 
 std::string error_of(const fs::path& file, double max_gap = 0.25) {
   try {
-    load_vehicle_csv(file, 1e-3, VehicleCsvOptions{kG, max_gap});
+    load_vehicle_csv(file, 1e-3, VehicleCsvOptions{kG, max_gap, {}});
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -65,8 +65,8 @@ TEST_CASE("vehicle CSV: a drive given as specific force and as acceleration give
           "[config][vehicle_csv]") {
   test::TempDir dir;
   write_both(dir.path / "acc.csv", dir.path / "sf.csv", 20.0, 0.01);
-  const auto A = load_vehicle_csv(dir.path / "acc.csv", 1e-3, VehicleCsvOptions{kG, 0.25});
-  const auto F = load_vehicle_csv(dir.path / "sf.csv", 1e-3, VehicleCsvOptions{kG, 0.25});
+  const auto A = load_vehicle_csv(dir.path / "acc.csv", 1e-3, VehicleCsvOptions{kG, 0.25, {}});
+  const auto F = load_vehicle_csv(dir.path / "sf.csv", 1e-3, VehicleCsvOptions{kG, 0.25, {}});
   REQUIRE(A.size() == F.size());
   REQUIRE(A.size() == 20000);
   double worst_a = 0.0;
@@ -115,7 +115,7 @@ TEST_CASE("vehicle CSV: irregular time stamps interpolate; duplicates, steps bac
     t += (i % 7 == 3) ? 0.1 : 0.008 + 0.001 * (i % 5);
   }
   test::write_file(p, ok);
-  const auto s = load_vehicle_csv(p, 1e-3, VehicleCsvOptions{kG, 0.25});
+  const auto s = load_vehicle_csv(p, 1e-3, VehicleCsvOptions{kG, 0.25, {}});
   REQUIRE(!s.empty());
   for (const VehicleState& v : s) REQUIRE(v.a_IVo_V.x() == Approx(v.time).margin(1e-12));
   // Line 4 (the third data row) repeats line 3's time.
@@ -142,10 +142,10 @@ TEST_CASE("vehicle CSV: an IMU's specific force given as acceleration gets a war
   test::write_file(imu, a);
   test::write_file(car, b);
   std::vector<std::string> w;
-  load_vehicle_csv(imu, 1e-3, VehicleCsvOptions{kG, 0.25}, &w);
+  load_vehicle_csv(imu, 1e-3, VehicleCsvOptions{kG, 0.25, {}}, &w);
   REQUIRE(w.size() == 1);
   CHECK_THAT(w[0], Catch::Contains(imu.string()) && Catch::Contains("specific force") && Catch::Contains("fx_mps2, fy_mps2, fz_mps2"));
   w.clear();
-  load_vehicle_csv(car, 1e-3, VehicleCsvOptions{kG, 0.25}, &w);
+  load_vehicle_csv(car, 1e-3, VehicleCsvOptions{kG, 0.25, {}}, &w);
   CHECK(w.empty());
 }
