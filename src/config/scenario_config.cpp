@@ -66,9 +66,15 @@ Scenario load_scenario(const std::filesystem::path& file, double dt, const Drive
     if (v0 <= 0.0) sc.fail("initial_speed_mps", "is 0; a lane change needs a speed > 0");
   } else {
     auto p = f.section("brake_to_stop", {"start_s", "deceleration_mps2", "onset_s"});
-    s = brake_to_stop_scenario(name, duration, v0, p.number("start_s", Range::non_negative()),
-                               p.number("deceleration_mps2", {0.0, 15.0, true, false}),
-                               p.number("onset_s", {0.01, 5.0, false, false}));
+    const double start = p.number("start_s", Range::non_negative());
+    const double decel = p.number("deceleration_mps2", {0.0, 15.0, true, false});
+    const double onset = p.number("onset_s", {0.01, 5.0, false, false});
+    // The ramp-in must end before the car stops (found by fuzz_scenario: the profile's points
+    // went back in time and the core's invalid_argument escaped the loader).
+    if (onset > v0 / decel)
+      p.fail("onset_s", "is " + detail::fmt(onset) + " s; the car stops " + detail::fmt(v0 / decel) +
+                            " s after the brake starts (initial_speed_mps / deceleration_mps2): onset_s must be at most that");
+    s = brake_to_stop_scenario(name, duration, v0, start, decel, onset);
   }
   s.description = description;
   return s;

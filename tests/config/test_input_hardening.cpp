@@ -168,3 +168,12 @@ TEST_CASE("toml: non-ASCII characters in comments, strings and quoted keys still
   const Scenario s = load_scenario(f);
   CHECK_THAT(s.description, Catch::Contains("Th\u00e8se \u00b0 \" Case 1 \\ \u00b5"));
 }
+
+TEST_CASE("scenario: a brake whose onset outlasts the stop is a ConfigError at onset_s (found by fuzz_scenario)", "[config][hardening]") {
+  // Before: the core's std::invalid_argument ("profile times must not decrease") escaped the
+  // loader (22.22 m/s at 8 m/s² stops in 2.78 s; an onset of 3 s ended after the stop).
+  const ConfigError e = test::load_modified_config("scenarios/hard_brake.toml", "onset_s = ", "onset_s = 3.0 #",
+                                                   [](const fs::path& f) { return load_scenario(f); });
+  CHECK(e.key() == "[brake_to_stop] onset_s");
+  CHECK_THAT(e.what(), Catch::Contains("is 3 s") && Catch::Contains("stops 2.7775 s"));
+}
