@@ -22,6 +22,7 @@ packages=(
   libsundials-dev                           # SUNDIALS 6.4: CVODE for the hydraulic plant
   libtomlplusplus-dev                       # toml++ 3.3: configuration files
   libcli11-dev                              # CLI11 2.1: command lines
+  nlohmann-json3-dev                        # nlohmann/json 3.11: JSON lines of the generic bridge
   catch2                                    # Catch2 2.13: tests and benchmarks
   liblcm-dev liblcm-bin                     # LCM 1.3.1: library, lcm-gen, lcm-logger
   libcereal-dev                             # cereal 1.3: proxsuite's CMake config requires it (the MPC QP benchmark)
@@ -69,6 +70,32 @@ if ! "$venv/bin/python" -c "import lcm" 2>/dev/null; then
   "$venv/bin/pip" install -q "lcm==1.5.3"
 else
   say "python client venv: lcm present"
+fi
+
+# ---- the Python package (python/motioncue: sweeps and tuning, docs/sweeps.md) ---------------
+# Dask (LocalCluster and remote schedulers), pyarrow (Parquet tables: Debian 12 has no
+# pyarrow), Optuna (the tuner) and pytest (their tests, tests/python), pinned; docs/sweeps.md
+# says why PyPI (one consistent set in the venv beside pyarrow). The package itself is pure
+# Python in python/: a .pth file makes it importable from the venv (no copy, no console
+# script), so `.venv/bin/python -m motioncue.sweep` runs the working tree's code.
+py_requirements=("dask[distributed]==2026.8.0" "distributed==2026.8.0" "optuna==5.0.0" "pyarrow==26.0.1" "numpy==2.4.6" "pytest==9.2.0")
+if ! "$venv/bin/python" - "${py_requirements[@]}" <<'PY' 2>/dev/null
+import importlib.metadata as m, re, sys
+for req in sys.argv[1:]:
+    name, version = re.sub(r"\[.*\]", "", req).split("==")
+    if m.version(name) != version:
+        sys.exit(1)
+PY
+then
+  say "installing ${py_requirements[*]} into $venv"
+  "$venv/bin/pip" install -q "${py_requirements[@]}"
+else
+  say "python sweep/tune packages present"
+fi
+site_dir=$("$venv/bin/python" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+if [[ "$(cat "$site_dir/motioncue-python.pth" 2>/dev/null)" != "$here/python" ]]; then
+  say "making $here/python importable from $venv ($site_dir/motioncue-python.pth)"
+  printf '%s\n' "$here/python" > "$site_dir/motioncue-python.pth"
 fi
 
 # ---- PyPI-only C++ packages, into the project's prefix -------------------------------

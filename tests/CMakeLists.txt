@@ -71,6 +71,14 @@ if(MOTIONCUE_BUILD_TESTS)
       daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_lcm_log.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
+    # The simulator bridges (issue 18): golden packets from the public protocol descriptions,
+    # the generic mappings, the runner's counters, and end to end into the daemon.
+    add_executable(motioncue_bridge_tests bridges/test_bridges.cpp bridges/test_bridge_daemon.cpp)
+    target_link_libraries(motioncue_bridge_tests PRIVATE motioncue_test_support motioncue_bridges)
+    catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_")
+    # The three commands as a user runs them (dry runs, exit codes, SIGTERM, UDP on lo).
+    add_test(NAME bridge_commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/bridge_cli.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(bridge_commands PROPERTIES TIMEOUT 120 LABELS bridge)
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
@@ -160,6 +168,16 @@ if(MOTIONCUE_BUILD_BENCHMARKS)
   # measurement is scripts/bench.sh.
   add_test(NAME benchmarks_smoke COMMAND motioncue_bench [benchmark] --benchmark-samples 3 --benchmark-no-analysis)
   set_tests_properties(benchmarks_smoke PROPERTIES LABELS benchmark)
+  if(MOTIONCUE_BUILD_DAEMON)
+    # The bridges' throughput and added latency over UDP on lo (scripts/bench.sh); a short
+    # smoke run in CI (bridge_benchmark_smoke: 0.3 s per bridge at 2 kHz).
+    add_executable(motioncue_bench_bridges benchmarks/bench_bridges.cpp)
+    target_include_directories(motioncue_bench_bridges PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(motioncue_bench_bridges PRIVATE MOTIONCUE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+    target_link_libraries(motioncue_bench_bridges PRIVATE motioncue_bridges motioncue_warnings)
+    add_test(NAME bridge_benchmark_smoke COMMAND motioncue_bench_bridges 2000 0.3)
+    set_tests_properties(bridge_benchmark_smoke PROPERTIES LABELS benchmark TIMEOUT 120)
+  endif()
 endif()
 
 if(MOTIONCUE_BUILD_TESTS)
@@ -184,7 +202,7 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
   # the baseline, install, benchmarks; and the allocation tests, not built there).
   add_test(NAME sanitizers_asan_ubsan_unit_tests
            COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${MOTIONCUE_SANITIZER_BUILD_DIR} --output-on-failure -j2
-                   -LE "^(daemon|regression|install|benchmark)$")
+                   -LE "^(daemon|regression|install|benchmark|python)$")
   set_tests_properties(sanitizers_asan_ubsan_unit_tests PROPERTIES TIMEOUT 1500 LABELS sanitizers)
   # Every fuzz harness for a bounded time on its seeds (a crash, a sanitizer finding, a leak or
   # a non-ConfigError exception fails the test; the input is kept under
@@ -196,4 +214,17 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
                                     ${MOTIONCUE_FUZZ_SECONDS})
     set_tests_properties(fuzz_${h} PROPERTIES TIMEOUT 600 LABELS fuzz)
   endforeach()
+endif()
+
+# The Python sweeps and tuner (python/motioncue, issue 19): pytest in the project venv made by
+# scripts/setup.sh, on two 3 s drives (40 s to 160 s on these 2 loaded cores: three LocalClusters start).
+if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+    add_test(NAME python_sweep_and_tune
+             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_sweep_and_tune PROPERTIES LABELS python TIMEOUT 600
+                         ENVIRONMENT "MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>")
+  else()
+    message(STATUS "no ${PROJECT_SOURCE_DIR}/.venv (scripts/setup.sh makes it): the Python sweep tests are not registered")
+  endif()
 endif()
