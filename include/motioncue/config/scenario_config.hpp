@@ -8,18 +8,22 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/config/drive_limits.hpp"
 #include "motioncue/param_error.hpp"
 #include "motioncue/vehicle/scenario.hpp"
 
 namespace motioncue {
 
-Scenario load_scenario(const std::filesystem::path& file);
+/// `dt` (s) is the engine tick the scenario will be sampled at: a duration_s beyond `limits`
+/// (in time or ticks) is refused at its line.
+Scenario load_scenario(const std::filesystem::path& file, double dt = 1e-3, const DriveLimits& limits = {});
 
 /// How a recorded drive is read: the gravity that converts specific force, the longest
 /// interval between samples (the engine file's [input_conditioning] max_sample_gap_s).
 struct VehicleCsvOptions {
   double gravity = 9.81;         ///< m/s²
   double max_sample_gap = 0.25;  ///< s
+  DriveLimits limits;            ///< the work the drive may ask for (replay --max-duration-s, --max-ticks)
 };
 
 /// A recorded drive: CSV with a header and at least time_s, the CG's linear motion as either
@@ -33,7 +37,9 @@ struct VehicleCsvOptions {
 /// interpolated at t₀ + k·dt, k ≥ 1, up to the last sample's time (the engine derives the
 /// angular acceleration from the interpolated rate unless it is given). With `warnings`, an
 /// acceleration file whose az_mps2 averages within 10 % of g over its first 2 s gets one
-/// (it looks like specific force).
+/// (it looks like specific force). A drive beyond options.limits (its span in time or ticks,
+/// or time stamps too coarse to resolve dt) is refused at the row where it goes beyond,
+/// before the ticks are allocated.
 std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt,
                                            const VehicleCsvOptions& options = {},
                                            std::vector<std::string>* warnings = nullptr);

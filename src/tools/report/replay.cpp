@@ -1,5 +1,6 @@
 #include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/hydraulics/capacity_monitor.hpp"
+#include "motioncue/param_error.hpp"
 #include "motioncue/platform_model.hpp"
 #include "motioncue/tools/replay.hpp"
 
@@ -301,7 +302,7 @@ std::vector<HeadMotion> conditioned_head_motion(const EngineConfig& config, cons
 }  // namespace
 
 ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
-  if (input.states.empty()) throw std::runtime_error(input.source + ": no vehicle samples to replay");
+  if (input.states.empty()) throw ConfigError(input.source, 0, "", "no vehicle samples to replay");
   ReplayRecorder rec(config, input.name, input.source, input.states.size(), options);
   Engine engine(config);
   std::vector<HeadMotion> preview;
