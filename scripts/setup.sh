@@ -6,9 +6,11 @@
 #   scripts/setup.sh            install what is missing, configure, build
 #   MOTIONCUE_BUILD_DIR=dir     build somewhere else (default: build)
 #   MOTIONCUE_SKIP_APT=1        do not touch the system packages
-#   MOTIONCUE_SANITIZERS=0      skip the sanitizer tree (build/sanitize: Clang, ASan+UBSan, the
-#                               fuzz harnesses; ctest then has no sanitizer or fuzz tests).
-#                               CI builds it: it is part of the README's test command.
+#   MOTIONCUE_SANITIZERS=1      also build the sanitizer tree (build/sanitize: Clang, ASan+UBSan,
+#                               the fuzz harnesses); ctest then runs its unit tests and each
+#                               harness for a bounded time. Opt-in for now: it has not yet been
+#                               built and run to the end once (docs/testing.md); it joins the
+#                               README's test command once it has.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -154,7 +156,7 @@ if [[ ! -f "$build_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
   generator=(-G Ninja)
 fi
 san_dir=""
-[[ "${MOTIONCUE_SANITIZERS:-1}" != 0 ]] && san_dir="$build_dir/sanitize"
+[[ "${MOTIONCUE_SANITIZERS:-0}" != 0 ]] && san_dir="$build_dir/sanitize"
 say "configuring $build_dir"
 cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" \
   -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" -DMOTIONCUE_SANITIZER_BUILD_DIR="$san_dir" >/dev/null
