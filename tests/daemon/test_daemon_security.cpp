@@ -305,10 +305,15 @@ TEST_CASE("daemon: actuator commands the publisher could not take are counted an
   o.publisher_stall = 6.0;  // longer than the 4096-command queue
   DaemonHarness h(o);
   REQUIRE(h.wait_status([](const St& s) { return s.publish_queue_drops > 0; }, 10.0));
-  const auto cmds = h.commands();
+  // The drop is a gap in tick, as the status says: the commands after it may still be on
+  // their way to the harness when the status arrives (a loaded host), so wait for them.
   long gaps = 0;
-  for (std::size_t i = 1; i < cmds.size(); ++i) gaps += cmds[i].tick != cmds[i - 1].tick + 1;
-  CHECK(gaps >= 1);  // the drop is a gap in tick, as the status says
+  for (int tries = 0; tries < 200 && gaps == 0; ++tries) {
+    const auto cmds = h.commands();
+    for (std::size_t i = 1; i < cmds.size(); ++i) gaps += cmds[i].tick != cmds[i - 1].tick + 1;
+    if (gaps == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  CHECK(gaps >= 1);
 }
 
 TEST_CASE("daemon: start-up \"feedback\": nothing commanded before the legs are known, then parked from there without a step",
