@@ -8,6 +8,18 @@ option(MOTIONCUE_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVE
 option(MOTIONCUE_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(MOTIONCUE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(MOTIONCUE_BUILD_DAEMON "Build motioncued and the LCM messages (needs LCM)" ON)
+option(MOTIONCUE_LCM_JAVA "Build the Java LCM types (motioncue_lcmtypes.jar, for lcm-spy; needs a JDK and liblcm-java)" ON)
+option(BUILD_SHARED_LIBS "Build the motioncue libraries shared (SOVERSION major.minor) instead of static" OFF)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  set(_python_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+else()
+  set(_python_site "lib/python3/site-packages")
+endif()
+set(MOTIONCUE_INSTALL_PYTHONDIR "${_python_site}" CACHE STRING
+    "Where the Python LCM types (motioncue/lcmtypes) are installed, relative to the prefix (PYTHONPATH=<prefix>/this)")
+set(MOTIONCUE_INSTALL_SYSTEMDDIR "lib/systemd/system" CACHE STRING
+    "Where the systemd unit is installed, relative to the prefix (systemd reads /usr/local/lib/systemd/system and /lib/systemd/system)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,6 +38,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
              sunmatrixband sunlinsolband)
 find_package(tomlplusplus 3.3 REQUIRED CONFIG)
+# Every JSON written or read (summary.json; the tests read it): nlohmann-json, header-only.
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 # The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
 # private static library) and proxsuite's headers (measured against DAQP: docs/cueing.md).
@@ -45,6 +59,15 @@ if(MOTIONCUE_BUILD_DAEMON)
   find_program(LCM_LOGGER lcm-logger)
   # HMAC-SHA256 of commands and vehicle states (docs/daemon.md, Security): OpenSSL's libcrypto.
   find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)
+  # sd_notify (READY, WATCHDOG, STOPPING) for the systemd unit's Type=notify: libsystemd.
+  pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+  if(MOTIONCUE_LCM_JAVA)
+    # The Java types for lcm-spy (docs/lcm.md): javac and jar of a JDK, LCM's lcm.jar.
+    find_package(Java 1.8 REQUIRED COMPONENTS Development)
+    pkg_get_variable(_lcm_java_classpath lcm-java classpath)
+    find_file(MOTIONCUE_LCM_JAR lcm.jar HINTS ${_lcm_java_classpath} /usr/share/java REQUIRED
+              DOC "LCM's Java library (Debian: liblcm-java)")
+  endif()
 endif()
 
 add_library(motioncue_warnings INTERFACE)
@@ -71,10 +94,15 @@ if(MOTIONCUE_BUILD_TESTS OR MOTIONCUE_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# ---- install and export (find_package(motioncue CONFIG)) -------------------------
+# ---- install and export (find_package(motioncue CONFIG), pkg-config) --------------------
 install(DIRECTORY include/motioncue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/config)
-install(TARGETS motioncue_core motioncue_daqp motioncue_config motioncue_tools motioncue EXPORT motioncueTargets
+install(FILES ${PROJECT_BINARY_DIR}/include/motioncue/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/motioncue)
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motioncue/config PATTERN systemd EXCLUDE)
+set(_motioncue_targets motioncue_core motioncue_daqp motioncue_config motioncue_tools motioncue)
+if(MOTIONCUE_BUILD_DAEMON)
+  list(APPEND _motioncue_targets motioncue_daemon motioncue_lcmtypes)
+endif()
+install(TARGETS ${_motioncue_targets} EXPORT motioncueTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -88,6 +116,48 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/motioncueConfigVersion.cm
 install(FILES ${PROJECT_BINARY_DIR}/motioncueConfig.cmake
               ${PROJECT_BINARY_DIR}/motioncueConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motioncue)
+# pkg-config: motioncue (core + config + tools) and motioncue-daemon (cmake/*.pc.in). With
+# static libraries everything the final link needs is in Libs/Requires (plain
+# `pkg-config --libs` works); shared, only what the headers need.
+file(RELATIVE_PATH MOTIONCUE_PC_PREFIX_FROM_PCDIR "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+set(_sundials_libs "-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband")
+if(BUILD_SHARED_LIBS)
+  set(MOTIONCUE_PC_REQUIRES "")
+  set(MOTIONCUE_PC_REQUIRES_PRIVATE "tomlplusplus")
+  set(MOTIONCUE_PC_LIBS "")
+  set(MOTIONCUE_PC_LIBS_PRIVATE "-lmotioncue_daqp ${_sundials_libs} -lm")
+  set(MOTIONCUE_PC_DAEMON_REQUIRES "")
+  set(MOTIONCUE_PC_DAEMON_REQUIRES_PRIVATE "libcrypto libsystemd")
+else()
+  set(MOTIONCUE_PC_REQUIRES "tomlplusplus")
+  set(MOTIONCUE_PC_REQUIRES_PRIVATE "")
+  set(MOTIONCUE_PC_LIBS "-lmotioncue_daqp ${_sundials_libs} -lm")
+  set(MOTIONCUE_PC_LIBS_PRIVATE "")
+  set(MOTIONCUE_PC_DAEMON_REQUIRES "libcrypto libsystemd")
+  set(MOTIONCUE_PC_DAEMON_REQUIRES_PRIVATE "")
+endif()
+foreach(_pc motioncue motioncue-daemon)
+  if(_pc STREQUAL "motioncue-daemon" AND NOT MOTIONCUE_BUILD_DAEMON)
+    continue()
+  endif()
+  configure_file(cmake/${_pc}.pc.in ${PROJECT_BINARY_DIR}/${_pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${_pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
+# systemd: the unit and its system user (sysusers.d); docs/daemon.md. The unit names the
+# programs by absolute path: configured here for the build's prefix (the copy the tests
+# check), and again at install time for the prefix `cmake --install --prefix` is given.
+if(MOTIONCUE_BUILD_DAEMON AND MOTIONCUE_BUILD_APPS)
+  set(MOTIONCUE_UNIT_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}")
+  set(MOTIONCUE_UNIT_CONFIGDIR "${CMAKE_INSTALL_FULL_DATADIR}/motioncue/config")
+  configure_file(config/systemd/motioncued.service.in ${PROJECT_BINARY_DIR}/systemd/motioncued.service @ONLY)
+  install(CODE "
+    set(MOTIONCUE_UNIT_BINDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+    set(MOTIONCUE_UNIT_CONFIGDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/motioncue/config\")
+    configure_file(\"${PROJECT_SOURCE_DIR}/config/systemd/motioncued.service.in\"
+                   \"${PROJECT_BINARY_DIR}/systemd/install/motioncued.service\" @ONLY)")
+  install(FILES ${PROJECT_BINARY_DIR}/systemd/install/motioncued.service DESTINATION ${MOTIONCUE_INSTALL_SYSTEMDDIR})
+  install(FILES config/systemd/motioncue.sysusers.conf DESTINATION lib/sysusers.d RENAME motioncue.conf)
+endif()
 
 # The build tree mirrors the install layout (bin/, share/motioncue/config) so that the
 # tools find the shipped configuration from either.

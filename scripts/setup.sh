@@ -24,6 +24,10 @@ packages=(
   libcereal-dev                             # cereal 1.3: proxsuite's CMake config requires it (the MPC QP benchmark)
   libglib2.0-dev                            # lcm.pc requires glib-2.0 (not a dependency of liblcm-dev)
   libssl-dev                                # OpenSSL 3 libcrypto: HMAC-SHA256 of commands and vehicle states (motioncued)
+  libsystemd-dev                            # sd_notify: the systemd unit's Type=notify and watchdog (motioncued)
+  nlohmann-json3-dev                        # nlohmann-json 3.11: every JSON written or read (summary.json)
+  default-jdk-headless liblcm-java          # the Java LCM types (motioncue_lcmtypes.jar) for lcm-spy
+  libjchart2d-java                          # lcm-spy's charts (Debian's lcm-spy names the jar; docs/lcm.md)
   iproute2                                  # ip: the multicast route on lo for the UDP tests
   gnuplot-nox                               # figures (PNG via pngcairo)
   python3 python3-venv                      # LCM test client (venv with lcm==1.5.3)

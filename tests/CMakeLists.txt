@@ -3,7 +3,7 @@ include(Catch)
 # Shared test support: custom Catch2 main with --random-count, platform helpers.
 add_library(motioncue_test_support STATIC support/main.cpp support/test_support.cpp)
 target_include_directories(motioncue_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(motioncue_test_support PUBLIC motioncue::motioncue Catch2::Catch2 motioncue_warnings)
+target_link_libraries(motioncue_test_support PUBLIC motioncue::motioncue Catch2::Catch2 nlohmann_json::nlohmann_json motioncue_warnings)
 target_compile_definitions(motioncue_test_support PUBLIC
   MOTIONCUE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   MOTIONCUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -37,6 +37,7 @@ if(MOTIONCUE_BUILD_TESTS)
     perception/test_vestibular.cpp
     engine/test_workspace_guard.cpp
     engine/test_engine.cpp
+    tools/test_gnuplot.cpp
   )
   target_link_libraries(motioncue_tests PRIVATE motioncue_test_support)
   catch_discover_tests(motioncue_tests)
@@ -65,7 +66,7 @@ if(MOTIONCUE_BUILD_TESTS)
   if(MOTIONCUE_BUILD_DAEMON)
     add_executable(motioncue_daemon_tests daemon/test_state_machine.cpp daemon/test_lockfree.cpp daemon/test_lcm_types.cpp
       daemon/test_input_gate.cpp daemon/test_daemon_security.cpp
-      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp)
+      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_service_notify.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,
@@ -80,6 +81,26 @@ if(MOTIONCUE_BUILD_TESTS)
     add_test(NAME daemon_fault_injection
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/fault_injection.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
     set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon)
+    if(MOTIONCUE_LCM_JAVA)
+      # The Python (motioncue.lcmtypes) and Java bindings; lcm-spy's decoder on a log, and the
+      # lcm-spy command of docs/lcm.md started headlessly.
+      add_test(NAME lcm_bindings_python_java_spy
+               COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/lcm/lcm_bindings_test.py
+                       ${PROJECT_BINARY_DIR}/generated/python ${PROJECT_BINARY_DIR}/generated/java/motioncue_lcmtypes.jar
+                       ${MOTIONCUE_LCM_JAR} ${Java_JAVA_EXECUTABLE} ${Java_JAVAC_EXECUTABLE}
+                       ${CMAKE_CURRENT_BINARY_DIR}/lcm_bindings)
+      set_tests_properties(lcm_bindings_python_java_spy PROPERTIES TIMEOUT 300 LABELS lcm)
+    endif()
+    if(MOTIONCUE_BUILD_APPS)
+      # The systemd unit: systemd-analyze security (offline) and the directives the issue asks for.
+      find_program(SYSTEMD_ANALYZE systemd-analyze)
+      find_package(Python3 REQUIRED COMPONENTS Interpreter)
+      add_test(NAME systemd_unit_hardening_and_watchdog
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/test_systemd_unit.py
+                       ${PROJECT_BINARY_DIR}/systemd/motioncued.service ${PROJECT_SOURCE_DIR}/config/motioncue.toml
+                       "${SYSTEMD_ANALYZE}")
+      set_tests_properties(systemd_unit_hardening_and_watchdog PROPERTIES TIMEOUT 120 LABELS daemon)
+    endif()
   endif()
 
   # Allocation tests: their own binary, with malloc and operator new interposed.
@@ -153,10 +174,22 @@ if(MOTIONCUE_BUILD_BENCHMARKS)
 endif()
 
 if(MOTIONCUE_BUILD_TESTS)
+  # Installs this build into a fresh prefix; a consumer links each exported target, pkg-config
+  # builds a second one, the README's vendor section is followed in a fresh folder.
   add_test(NAME install_and_find_package
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DWITH_DAEMON=${MOTIONCUE_BUILD_DAEMON}
+                   -DCXX=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
   set_tests_properties(install_and_find_package PROPERTIES LABELS install TIMEOUT 600)
+  # A second, shared-library build of the libraries alone (no apps, tests, benchmarks or Java),
+  # installed and consumed the same way (SOVERSION checked).
+  add_test(NAME install_shared_libraries
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_shared
+                   -DWITH_DAEMON=${MOTIONCUE_BUILD_DAEMON} -Dproxsuite_DIR=${proxsuite_DIR}
+                   -DDAQP_DIR=${MOTIONCUE_DAQP_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_shared_test.cmake)
+  set_tests_properties(install_shared_libraries PROPERTIES LABELS install TIMEOUT 1200)
 endif()
 
 if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)

@@ -4,9 +4,12 @@
 
 #include "commands.hpp"
 #include "motioncue/param_error.hpp"
+#include "motioncue/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"motioncue: motion cueing for Stewart-platform driving simulators"};
+  app.set_version_flag("--version", std::string("motioncue ") + motioncue::version() + " (git " + motioncue::git_revision() + ")",
+                       "Print the version and the git revision, then exit");
   app.require_subcommand(1);
   int exit_code = 0;
   motioncue::app::add_platform_commands(app);

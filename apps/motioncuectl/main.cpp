@@ -20,6 +20,7 @@
 #include "motioncue/engine_command_t.hpp"
 #include "motioncue/param_error.hpp"
 #include "motioncue/platform_status_t.hpp"
+#include "motioncue/version.hpp"
 
 namespace {
 
@@ -98,6 +99,8 @@ void on_status(const lcm_recv_buf_t* r, const char*, void* user) {
 
 int main(int argc, char** argv) {
   CLI::App app{"motioncuectl: engage, park or reset motioncued, or show its status; waits for the acknowledgement"};
+  app.set_version_flag("--version", std::string("motioncuectl ") + motioncue::version() + " (git " + motioncue::git_revision() + ")",
+                       "Print the version and the git revision, then exit");
   std::string config, url, what;
   double timeout = 3.0;
   app.add_option("command", what, "engage, park, reset or status")->required()->check(CLI::IsMember({"engage", "park", "reset", "status"}));

@@ -10,6 +10,7 @@
 #include "motioncue/daemon/daemon.hpp"
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/param_error.hpp"
+#include "motioncue/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"motioncued: vehicle states in, actuator lengths and forces out over LCM, at 1 kHz"};
@@ -32,11 +33,13 @@ int main(int argc, char** argv) {
                  "Measure for this many seconds a bare 1 kHz loop and the daemon's loop side by side, print both")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "No log lines");
+  app.set_version_flag("--version", std::string("motioncued ") + motioncue::version() + " (git " + motioncue::git_revision() + ")",
+                       "Print the version and the git revision, then exit");
   app.add_flag("--no-realtime", no_realtime, "Do not ask for SCHED_FIFO and mlockall");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help exits 0; every command-line error exits 2, like a bad configuration file.
+    // --help and --version exit 0; every command-line error exits 2, like a bad configuration file.
     return app.exit(e) == 0 ? 0 : 2;
   }
 

@@ -14,14 +14,47 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(a, b - a));
 }
 
-std::vector<std::string> split(const std::string& line) {
+// One line into cells, RFC 4180 within the line: a cell may be quoted ("a,b"; "" is a
+// quote inside it), spaces and tabs around a cell are trimmed, the '\r' of a CRLF line end
+// is dropped. A quoted cell must end on its line.
+std::vector<std::string> split(std::string_view line, const std::string& source, int lineno) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   std::vector<std::string> out;
-  std::size_t start = 0;
+  std::size_t i = 0;
   for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(trim(std::string_view(line).substr(start, c == std::string::npos ? std::string::npos : c - start)));
-    if (c == std::string::npos) break;
-    start = c + 1;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i < line.size() && line[i] == '"') {
+      const std::size_t open = i++;
+      std::string cell;
+      for (;;) {
+        if (i >= line.size())
+          throw ConfigError(source, lineno, "",
+                            "column " + std::to_string(out.size() + 1) + ": the quote opened at character " +
+                                std::to_string(open + 1) + " is not closed on this line (a cell cannot span lines)");
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            cell += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        cell += line[i++];
+      }
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      if (i < line.size() && line[i] != ',')
+        throw ConfigError(source, lineno, "",
+                          "column " + std::to_string(out.size() + 1) + ": text after the closing quote at character " +
+                              std::to_string(i + 1) + " (a quote inside a quoted cell is written \"\")");
+      out.push_back(std::move(cell));
+    } else {
+      const std::size_t c = line.find(',', i);
+      out.push_back(trim(line.substr(i, c == std::string_view::npos ? std::string_view::npos : c - i)));
+      i = c == std::string_view::npos ? line.size() : c;
+    }
+    if (i >= line.size()) break;
+    ++i;  // the comma
   }
   return out;
 }
@@ -35,11 +68,15 @@ CsvTable CsvTable::read(std::istream& in, std::string source) {
   t.source_ = std::move(source);
   std::string line;
   int lineno = 0;
-  // Header: the first non-blank line that is not a '#' comment.
+  // Header: the first non-blank line that is not a '#' comment. A UTF-8 byte-order mark
+  // (Excel's "CSV UTF-8") is skipped; UTF-16 is refused by name.
   while (std::getline(in, line)) {
     ++lineno;
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (lineno == 1 && (line.rfind("\xFF\xFE", 0) == 0 || line.rfind("\xFE\xFF", 0) == 0))
+      throw ConfigError(t.source_, 1, "", "is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8 CSV");
     if (blank(line) || line[0] == '#') continue;
-    t.header_ = split(line);
+    t.header_ = split(line, t.source_, lineno);
     break;
   }
   if (t.header_.empty())
@@ -54,7 +91,7 @@ CsvTable CsvTable::read(std::istream& in, std::string source) {
   while (std::getline(in, line)) {
     ++lineno;
     if (blank(line) || line[0] == '#') continue;
-    auto cells = split(line);
+    auto cells = split(line, t.source_, lineno);
     if (cells.size() != t.header_.size())
       throw ConfigError(t.source_, lineno, "",
                         "row " + std::to_string(t.line_.size() + 1) + " has " + std::to_string(cells.size()) +

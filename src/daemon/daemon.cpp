@@ -7,14 +7,11 @@
 #include <netinet/in.h>
 
 #include <chrono>
+#include <string>
 #include <thread>
 
-#ifndef MOTIONCUE_VERSION
-#define MOTIONCUE_VERSION "0.0.0"
-#endif
-#ifndef MOTIONCUE_GIT_DESCRIBE
-#define MOTIONCUE_GIT_DESCRIBE "unknown"
-#endif
+#include "motioncue/version.hpp"
+
 
 namespace motioncue {
 
@@ -29,7 +26,12 @@ std::string ipv4_text(std::uint32_t host_order) {
 }
 }  // namespace daemon_detail
 
-const char* Daemon::version() noexcept { return MOTIONCUE_VERSION " " MOTIONCUE_GIT_DESCRIBE; }
+const char* Daemon::version() noexcept {
+  // "0.1.0 cb5bd0c": the library's version and git revision (motioncue/version.hpp), as in
+  // platform_status_t.software_version and summary.json.
+  static const std::string v = std::string(motioncue::version()) + " " + motioncue::git_revision();
+  return v.c_str();
+}
 
 Daemon::Impl::Impl(const EngineParams& e, const DaemonParams& d)
     : ec(e),

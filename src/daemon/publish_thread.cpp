@@ -3,6 +3,8 @@
 // and block; it is not real-time.
 #include "daemon_impl.hpp"
 
+#include "motioncue/daemon/service_notify.hpp"
+
 #include <cstdarg>
 #include <cstdio>
 #include <ctime>
@@ -108,8 +110,16 @@ void Daemon::Impl::publish_loop() {
   std::vector<std::uint8_t> abuf(std::size_t(actuator_command_t{}.getEncodedSize())),
       sbuf(std::size_t(platform_status_t{}.getEncodedSize()));
   std::int64_t audit_dropped_seen = 0;
+  // systemd (Type=notify): READY, STATUS, STOPPING and the watchdog fed from the loop's tick
+  // count, here and never in the real-time thread.
+  ServiceNotifier notifier;
   for (;;) {
     const bool done = rt_done.load(std::memory_order_acquire);
+    if (notifier.enabled()) {
+      const BaseState st = BaseState(state_obs.load(std::memory_order_relaxed));
+      notifier.update(mono_now(), ticks_obs.load(std::memory_order_relaxed), int(st), to_string(st),
+                      stop.load(std::memory_order_relaxed) || done);
+    }
     bool any = false;
     actuator_command_t am;
     while (actuators.pop(am)) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "motioncue/config/csv_table.hpp"
+#include "motioncue/version.hpp"
 #include "support/test_support.hpp"
 
 using namespace motioncue;
@@ -153,4 +154,26 @@ TEST_CASE("cli: fk and id flag poses outside the workspace; ik refuses an absurd
   CHECK(ik.out.empty());
   CHECK_THAT(ik.err,
              Catch::Contains("row 2") && Catch::Contains("z_m") && Catch::Contains("1e+308") && Catch::Contains("10 m"));
+}
+
+TEST_CASE("cli: --version prints the version and the git revision and exits 0", "[cli][version]") {
+  test::TempDir dir;
+  const Run r = run("--version", "", dir.path);
+  REQUIRE(r.status == 0);
+  CHECK(r.out == std::string("motioncue ") + motioncue::version() + " (git " + motioncue::git_revision() + ")\n");
+  CHECK(std::string(motioncue::version()) == MOTIONCUE_VERSION_STRING);
+}
+
+// Excel's "CSV UTF-8" export of a pose table: byte-order mark, CRLF, quoted header names.
+TEST_CASE("cli: platform ik reads a spreadsheet's CSV (BOM, CRLF, quoted names)", "[cli][csv]") {
+  test::TempDir dir;
+  const std::string plain = "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n0.1,-0.05,0.03,0.02,-0.1,0.1\n";
+  const std::string excel =
+      "\xEF\xBB\xBF\"x_m\",\"y_m\",\"z_m\",\"roll_rad\",\"pitch_rad\",\"yaw_rad\"\r\n0.1,-0.05,0.03,0.02,-0.1,\"0.1\"\r\n";
+  const Run a = run("platform ik", plain, dir.path);
+  const Run b = run("platform ik", excel, dir.path);
+  INFO(b.err);
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  CHECK(b.out == a.out);
 }

@@ -7,7 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "motioncue/config/csv_table.hpp"
+#include "motioncue/version.hpp"
 #include "support/test_support.hpp"
 
 using namespace motioncue;
@@ -20,11 +23,11 @@ Run motioncue_cli(const std::string& args, const fs::path& dir) {
 }
 std::string scenario(const char* name) { return "'" + (test::config_dir() / "scenarios" / name).string() + "'"; }
 
-// A tiny JSON number lookup: the value after "key":.
+// A top-level number of summary.json (parsed with nlohmann-json, as every JSON we read).
 double json_number(const std::string& json, const std::string& key) {
-  const auto p = json.find("\"" + key + "\":");
-  REQUIRE(p != std::string::npos);
-  return std::stod(json.substr(p + key.size() + 3));
+  const nlohmann::json j = nlohmann::json::parse(json);
+  REQUIRE(j.contains(key));
+  return j.at(key).get<double>();
 }
 CsvTable csv(const fs::path& file) {
   std::ifstream in(file);
@@ -305,4 +308,28 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
                                 dir.path);
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--out") && Catch::Contains("is a file"));
+}
+
+// summary.json is written by nlohmann-json: a scenario file whose path has a tab, quotes, a
+// backslash and non-ASCII letters (the path is the summary's "input") gives valid JSON that
+// reads back to the same path (the hand-written writer escaped only quotes, backslashes and
+// newlines: a raw tab is invalid JSON). And every summary.json says which motioncue wrote it.
+TEST_CASE("replay: summary.json is valid JSON for any input path, and records the version", "[replay][json]") {
+  test::TempDir dir;
+  const fs::path odd = dir.path / "drive\tno \"1\" back\\slash \xC3\x9C" "berholen.toml";
+  test::write_file(odd, test::read_file(test::config_dir() / "scenarios" / "thesis_case1.toml"));
+  const Run r = motioncue_cli("replay --quiet --no-figures --plant off --scenario '" + odd.string() + "' --out '" +
+                                  (dir.path / "o").string() + "'",
+                              dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string text = test::read_file(dir.path / "o" / "summary.json");
+  nlohmann::json j;
+  REQUIRE_NOTHROW(j = nlohmann::json::parse(text));
+  CHECK(j.at("input").get<std::string>() == odd.string());
+  CHECK(text.find('\t') == std::string::npos);  // escaped, not raw
+  CHECK(j.at("motioncue_version").get<std::string>() == motioncue::version());
+  CHECK(j.at("motioncue_version").get<std::string>() == MOTIONCUE_VERSION_STRING);
+  CHECK(j.at("git_revision").get<std::string>() == motioncue::git_revision());
+  CHECK(!j.at("git_revision").get<std::string>().empty());
 }

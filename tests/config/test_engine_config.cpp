@@ -2,6 +2,9 @@
 // values reach their stage through the parameter structs alone.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
+#include "motioncue/config/config_paths.hpp"
 #include "motioncue/config/engine_config.hpp"
 #include "motioncue/config/parse_count.hpp"
 #include "motioncue/engine/engine.hpp"
@@ -74,4 +77,21 @@ TEST_CASE("config: every shipped engine file loads, and each MPC variant is the 
     if (e.path().filename() == "motioncue_mpc_oracle.toml") CHECK(c.mpc.horizon_steps() == 400);
   }
   CHECK(engines == 6);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle
+}
+
+// MOTIONCUE_CONFIG_DIR (docs/config.md): the first place the shipped configuration is looked
+// for, and refused by name when it is not a folder.
+TEST_CASE("config: MOTIONCUE_CONFIG_DIR points default_engine_config_path() at another tree", "[config]") {
+  test::TempDir dir;
+  test::write_file(dir.path / "motioncue.toml", "# not loaded here\n");
+  ::setenv("MOTIONCUE_CONFIG_DIR", dir.path.c_str(), 1);
+  CHECK(default_engine_config_path() == dir.path / "motioncue.toml");
+  CHECK(default_config_dir() == dir.path);
+  CHECK_THROWS_WITH(default_config_file("platforms/default.toml"),
+                    Catch::Contains("missing") && Catch::Contains("MOTIONCUE_CONFIG_DIR"));
+  ::setenv("MOTIONCUE_CONFIG_DIR", (dir.path / "motioncue.toml").c_str(), 1);
+  CHECK_THROWS_WITH(default_config_dir(), Catch::Contains("MOTIONCUE_CONFIG_DIR") && Catch::Contains("not a folder"));
+  ::unsetenv("MOTIONCUE_CONFIG_DIR");
+  // Unset: the build tree's copy beside the test binary (build/bin/../share/motioncue/config).
+  CHECK(std::filesystem::exists(default_engine_config_path()));
 }

@@ -34,7 +34,7 @@ def main():
     p.add_argument("--feedback-channel", default="MOTIONCUE_ACTUATOR_FEEDBACK")
     a = p.parse_args()
     sys.path.insert(0, a.types)
-    from motioncue import actuator_command_t, actuator_feedback_t
+    from motioncue.lcmtypes import actuator_command_t, actuator_feedback_t
 
     legs = [a.start_length] * 6
     lock = threading.Lock()

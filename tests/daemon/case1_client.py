@@ -55,7 +55,7 @@ def main():
     a = p.parse_args()
     sys.path.insert(0, a.types)
     import lcm
-    from motioncue import actuator_command_t, engine_command_t, platform_status_t, vehicle_state_t
+    from motioncue.lcmtypes import actuator_command_t, engine_command_t, platform_status_t, vehicle_state_t
 
     lc = lcm.LCM(a.url)
     session = random.getrandbits(62)

@@ -35,7 +35,7 @@ import time
 GROUP = "239.255.76.67"
 CH_VEH, CH_ACT, CH_STA, CH_CMD, CH_FB = ("MOTIONCUE_VEHICLE_STATE", "MOTIONCUE_ACTUATORS", "MOTIONCUE_STATUS",
                                          "MOTIONCUE_COMMAND", "MOTIONCUE_ACTUATOR_FEEDBACK")
-T = None  # the generated types (module motioncue)
+T = None  # the generated types (module motioncue.lcmtypes)
 
 
 def lc02(channel, payload, seq=0):
@@ -671,7 +671,7 @@ def flood_main(argv):
     p.add_argument("--channel", default=CH_VEH)
     a = p.parse_args(argv)
     sys.path.insert(0, a.types)
-    from motioncue import vehicle_state_t
+    from motioncue.lcmtypes import vehicle_state_t
     v = vehicle_state_t()
     v.session_id, v.source_id, v.speed_mps = 77, 31337, 20.0
     v.accel_mps2 = [3.0, 3.0, 0.0]
@@ -869,7 +869,7 @@ def main():
     a = p.parse_args()
     global T
     sys.path.insert(0, os.path.join(a.build, "generated/python"))
-    import motioncue as T_
+    import motioncue.lcmtypes as T_
     T = T_
     work = tempfile.mkdtemp(prefix="motioncue_fault_")
     ctx = Context(os.path.abspath(a.build), os.path.abspath(a.src), work)

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "daemon/daemon_harness.hpp"
+#include "motioncue/version.hpp"
 #include "motioncue/vehicle/specific_force.hpp"
 
 using namespace motioncue;
@@ -249,6 +250,9 @@ TEST_CASE("daemon: every command is acknowledged by id and written to the audit 
       if (ch) version += char(ch);
     CHECK(version == std::string(Daemon::version()).substr(0, sizeof st.software_version - 1));
     CHECK(version.find(' ') != std::string::npos);
+    // The library's version and git revision (motioncue/version.hpp), as in summary.json.
+    CHECK(version.rfind(std::string(motioncue::version()) + " ", 0) == 0);
+    CHECK(std::string(Daemon::version()) == std::string(motioncue::version()) + " " + motioncue::git_revision());
     CHECK(st.software_version[sizeof st.software_version - 1] == 0);
   }
   const std::string log = read_file(audit);

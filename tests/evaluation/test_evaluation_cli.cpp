@@ -2,6 +2,8 @@
 // separate process.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -131,16 +133,16 @@ TEST_CASE("replay: summary.json scores the perception error per axis and the pea
                               dir.path);
   INFO(r.err);
   REQUIRE(r.status == 0);
-  const std::string js = test::read_file(dir.path / "c1" / "summary.json");
-  for (const char* k : {"\"perception\"", "\"error_index\"", "\"f_x\"", "\"w_z\"", "\"rms_error_mps2\"", "\"rms_error_radps\"",
-                        "\"peak_error_mps2\"", "\"correlation\"", "\"above_threshold_s\"", "\"false_cues\"",
-                        "\"peak_stroke_use_per_leg\""})
-    CHECK(js.find(k) != std::string::npos);
+  const nlohmann::json js = nlohmann::json::parse(test::read_file(dir.path / "c1" / "summary.json"));
+  const nlohmann::json& perception = js.at("perception");
+  CHECK(perception.contains("error_index"));
+  for (const char* axis : {"f_x", "w_z"})
+    for (const char* k : {"correlation", "above_threshold_s", "false_cues"}) CHECK(perception.at("axes").at(axis).contains(k));
+  CHECK(perception.at("axes").at("f_x").contains("peak_error_mps2"));
+  CHECK(perception.at("axes").at("w_z").contains("rms_error_radps"));
+  CHECK(js.at("peak_stroke_use_per_leg").size() == 6);
   // Case 1's surge cannot be sustained: a clearly positive f_x error.
-  const auto fx = js.find("\"f_x\"");
-  const auto p = js.find("\"rms_error_mps2\":", fx);
-  REQUIRE(p != std::string::npos);
-  CHECK(std::stod(js.substr(p + 17)) > 0.3);
+  CHECK(perception.at("axes").at("f_x").at("rms_error_mps2").get<double>() > 0.3);
   const std::string png = test::read_file(dir.path / "c1" / "perception.png");
   REQUIRE(png.size() > 1000);
   CHECK(png.substr(1, 3) == "PNG");

@@ -6,9 +6,14 @@
 
 namespace motioncue {
 
-/// The shipped config folder: $MOTIONCUE_CONFIG_DIR if set, else <exe>/../share/motioncue/config
-/// (the install prefix, and the build tree, which mirrors it). Throws ConfigError when
-/// none exists.
+/// The shipped config folder, the first that exists of:
+///  1. $MOTIONCUE_CONFIG_DIR (if set, it must be a folder: a ConfigError otherwise);
+///  2. <this program's folder>/../share/motioncue/config (the motioncue tools, installed or
+///     in the build tree, which mirrors the install layout);
+///  3. <the install prefix this library was configured for>/share/motioncue/config (a
+///     vendor's own program linked against an installed motioncue).
+/// Throws ConfigError naming the folders tried and what a caller can do instead (pass a
+/// file to load_engine_config(), or set MOTIONCUE_CONFIG_DIR).
 std::filesystem::path default_config_dir();
 
 /// default_config_dir() / relative, checked to exist.

@@ -2,7 +2,9 @@
 /// \file
 /// A CSV table with a header row: columns by name in any order, extra columns ignored,
 /// every numeric cell checked. Errors are ConfigError naming the source, the line, the
-/// column and the bad cell. Configuration-time / offline only.
+/// column and the bad cell. Accepts what spreadsheets write: a UTF-8 byte-order mark
+/// (Excel's "CSV UTF-8"), CRLF line ends and RFC 4180 quoted cells ("a,b"; "" inside is a
+/// quote) within a line. Configuration-time / offline only.
 
 #include <istream>
 #include <string>

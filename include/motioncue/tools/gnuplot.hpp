@@ -8,11 +8,12 @@
 
 namespace motioncue::report {
 
-/// True if a `gnuplot` executable is on PATH.
+/// True if `gnuplot --version` can be started from PATH and succeeds.
 bool gnuplot_available();
 
 /// Writes `script` to `script_path` and runs gnuplot on it with the script's folder as the
-/// working directory. Returns an empty string on success, else what went wrong.
+/// working directory (posix_spawnp: safe from a multi-threaded program). Returns an empty
+/// string on success, else what went wrong (not installed, cannot start, its exit status).
 std::string run_gnuplot(const std::filesystem::path& script_path, const std::string& script);
 
 /// Escapes a string for a gnuplot double-quoted literal.

@@ -1,28 +1,56 @@
 #include "motioncue/tools/gnuplot.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <vector>
+
+extern char** environ;
 
 namespace motioncue::report {
 
 namespace fs = std::filesystem;
 
-bool gnuplot_available() {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::string p(path);
-  std::size_t start = 0;
-  while (start <= p.size()) {
-    const std::size_t c = p.find(':', start);
-    const fs::path dir = p.substr(start, c == std::string::npos ? std::string::npos : c - start);
-    if (::access((dir / "gnuplot").c_str(), X_OK) == 0) return true;
-    if (c == std::string::npos) break;
-    start = c + 1;
+namespace {
+
+// Runs gnuplot with `args` (argv[1..]) in `dir` (empty: this folder), its output to
+// /dev/null when `quiet`. posix_spawnp: PATH is searched by the C library, and the child
+// runs nothing of ours between fork and exec (the replay calls this from worker threads).
+// Returns the spawn error (0: spawned) and sets `status` to waitpid's.
+int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, bool quiet, int& status) {
+  std::vector<char*> argv;
+  std::string name = "gnuplot";
+  argv.push_back(name.data());
+  std::vector<std::string> a = args;
+  for (std::string& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!dir.empty()) posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   }
-  return false;
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return rc;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return errno;
+  }
+  return 0;
+}
+
+}  // namespace
+
+bool gnuplot_available() {
+  int status = 0;
+  return spawn_gnuplot({}, {"--version"}, /*quiet=*/true, status) == 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 std::string gp_quote(const std::string& s) {
@@ -40,18 +68,10 @@ std::string run_gnuplot(const fs::path& script_path, const std::string& script) 
     f << script;
     if (!f) return "cannot write " + script_path.string();
   }
-  if (!gnuplot_available()) return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
-  const pid_t pid = ::fork();
-  if (pid < 0) return "fork failed";
-  if (pid == 0) {
-    const fs::path dir = script_path.parent_path();
-    if (!dir.empty() && ::chdir(dir.c_str()) != 0) ::_exit(126);
-    const std::string name = script_path.filename().string();
-    ::execlp("gnuplot", "gnuplot", name.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return "waitpid failed";
+  const int rc = spawn_gnuplot(script_path.parent_path(), {script_path.filename().string()}, /*quiet=*/false, status);
+  if (rc == ENOENT) return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
+  if (rc != 0) return "cannot start gnuplot: " + std::string(std::strerror(rc));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return "gnuplot failed on " + script_path.string() + " (exit status " +
            std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";

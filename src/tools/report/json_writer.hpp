@@ -1,11 +1,18 @@
 #pragma once
-// Private: a tiny JSON writer for summary.json (objects, numbers, strings, arrays).
+// Private: summary.json is built with nlohmann::json (Debian nlohmann-json3-dev), which
+// escapes every string correctly (quotes, backslashes, tabs and other control characters;
+// invalid UTF-8 is replaced by U+FFFD rather than written). This builder keeps the writer's
+// order of keys (ordered_json) and writes numbers to 9 significant digits, as summary.json
+// always has (so the regression baseline compares equal); a non-finite number is null.
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "motioncue/tools/replay.hpp"
 
@@ -14,83 +21,50 @@ namespace motioncue::report {
 class Json {
  public:
   Json& begin() { return object(); }
-  Json& object() {
-    sep();
-    s_ += "{";
-    first_.push_back(true);
-    return *this;
-  }
+  Json& object() { return put(nlohmann::ordered_json::object(), /*open=*/true); }
   Json& end() {
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) s_ += "\n" + indent();
-    s_ += "}";
-    if (first_.empty()) s_ += "\n";
+    stack_.pop_back();
     return *this;
   }
   Json& key(const std::string& k) {
-    sep();
-    s_ += quote(k) + ": ";
-    after_key_ = true;
+    key_ = k;
     return *this;
   }
-  Json& value(double v) {
-    if (!std::isfinite(v)) return raw("null");
-    char b[40];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return raw(b);
-  }
-  Json& value(long v) { return raw(std::to_string(v)); }
-  Json& value(int v) { return raw(std::to_string(v)); }
-  Json& value(bool v) { return raw(v ? "true" : "false"); }
-  Json& value(const std::string& v) { return raw(quote(v)); }
-  Json& value(const char* v) { return raw(quote(v)); }
+  Json& value(double v) { return put(number(v)); }
+  Json& value(long v) { return put(v); }
+  Json& value(int v) { return put(v); }
+  Json& value(bool v) { return put(v); }
+  Json& value(const std::string& v) { return put(v); }
+  Json& value(const char* v) { return put(std::string(v)); }
   Json& array(const std::vector<double>& v) {
-    std::string a = "[";
-    char b[40];
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (std::isfinite(v[i]))
-        std::snprintf(b, sizeof b, "%s%.9g", i ? ", " : "", v[i]);
-      else
-        std::snprintf(b, sizeof b, "%snull", i ? ", " : "");
-      a += b;
-    }
-    return raw(a + "]");
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (double x : v) a.push_back(number(x));
+    return put(std::move(a));
   }
-  const std::string& str() const { return s_; }
+  /// The document, indented by 2, ending in a newline.
+  std::string str() const { return root_.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n"; }
 
  private:
-  void sep() {
-    if (after_key_) {
-      after_key_ = false;
-      return;
-    }
-    if (first_.empty()) return;
-    if (!first_.back()) s_ += ",";
-    first_.back() = false;
-    s_ += "\n" + indent();
+  static nlohmann::ordered_json number(double v) {
+    if (!std::isfinite(v)) return nullptr;
+    char b[40];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return std::strtod(b, nullptr);
   }
-  Json& raw(const std::string& v) {
-    sep();
-    s_ += v;
+  Json& put(nlohmann::ordered_json v, bool open = false) {
+    nlohmann::ordered_json* slot = nullptr;
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      slot = &root_;
+    } else {
+      slot = &((*stack_.back())[key_] = std::move(v));
+    }
+    if (open) stack_.push_back(slot);
     return *this;
   }
-  std::string indent() const { return std::string(first_.size() * 2, ' '); }
-  static std::string quote(const std::string& k) {
-    std::string q = "\"";
-    for (char c : k) {
-      if (c == '"' || c == '\\') q += '\\';
-      if (c == '\n') {
-        q += "\\n";
-        continue;
-      }
-      q += c;
-    }
-    return q + "\"";
-  }
-  std::string s_;
-  std::vector<bool> first_;
-  bool after_key_ = false;
+  nlohmann::ordered_json root_;
+  std::vector<nlohmann::ordered_json*> stack_;
+  std::string key_;
 };
 
 void write_summary_json(const std::filesystem::path& file, const ReplaySummary& s, const EngineConfig& config,

@@ -3,6 +3,7 @@
 
 #include "motioncue/hydraulics/capacity_monitor.hpp"
 #include "motioncue/cueing/mpc_cueing.hpp"
+#include "motioncue/version.hpp"
 #include "tools/report/json_writer.hpp"
 
 namespace motioncue::report {
@@ -12,6 +13,9 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
   Json j;
   j.begin();
   j.key("name").value(s.name);
+  // What made this report (tests/regression/baseline.py leaves both out of the comparison).
+  j.key("motioncue_version").value(motioncue::version());
+  j.key("git_revision").value(motioncue::git_revision());
   j.key("input").value(input.source);
   j.key("config").value(config.file.string());
   j.key("plant").value(s.plant_enabled ? (std::string("on (") + to_string(config.servo.plant.integrator) + ", " +
