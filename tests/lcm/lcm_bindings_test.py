@@ -46,7 +46,8 @@ s.attitude_cmd_rad = [0.01, 0.02, -0.03]
 s.software_version = list(b"0.1.0 test") + [0] * 22
 c = actuator_command_t()
 c.utime, c.tick = 5, 6
-check(vehicle_state_t.decode(v.encode()).specific_force_mps2 == v.specific_force_mps2, "Python round trip of vehicle_state_t")
+w = vehicle_state_t.decode(v.encode())
+check(list(w.specific_force_mps2) == v.specific_force_mps2 and w.session_id == -42, "Python round trip of vehicle_state_t")
 
 log_path = os.path.join(work, "bindings.lcmlog")
 log = lcm.EventLog(log_path, "w", overwrite=True)
@@ -58,7 +59,8 @@ classes = os.path.join(work, "classes")
 os.makedirs(classes, exist_ok=True)
 here = os.path.dirname(os.path.abspath(__file__))
 subprocess.run([javac, "-nowarn", "-cp", lcm_jar, "-d", classes, os.path.join(here, "SpyDecode.java")], check=True)
-out = subprocess.run([java, "-Djava.awt.headless=true", "-cp", os.pathsep.join([lcm_jar, jar, classes]), "SpyDecode", log_path],
+jchart2d = "/usr/share/java/jchart2d.jar"  # lcm-spy's charts (libjchart2d-java): its classes load without noise
+out = subprocess.run([java, "-Djava.awt.headless=true", "-cp", os.pathsep.join([lcm_jar, jchart2d, jar, classes]), "SpyDecode", log_path],
                      capture_output=True, text=True, timeout=120)
 print(out.stdout + out.stderr)
 check(out.returncode == 0, "SpyDecode ran")
@@ -88,7 +90,7 @@ check("UNKNOWN" not in out.stdout and "events=3" in out.stdout, "every event's f
 
 # docs/lcm.md's lcm-spy command, headless: it must find our types and get as far as its window.
 spy = subprocess.run([java, "-Djava.awt.headless=true", "-Djava.net.preferIPv4Stack=true", "-Xmx128m", "-cp",
-                      os.pathsep.join([lcm_jar, "/usr/share/java/jchart2d.jar", jar]), "lcm.spy.Spy",
+                      os.pathsep.join([lcm_jar, jchart2d, jar]), "lcm.spy.Spy",
                       "--lcm-url=memq://"], capture_output=True, text=True, timeout=120)
 print(spy.stdout + spy.stderr)
 check("Found 5 LCM types" in spy.stdout + spy.stderr, "lcm-spy finds the 5 motioncue types in the jar")
