@@ -40,7 +40,8 @@ void ServiceNotifier::update(double now_s, std::int64_t ticks, int state, const 
     sd_notify(0, "STOPPING=1\nSTATUS=parking, then exiting");
     stopping_sent_ = true;
   }
-  if (feeder_.should_ping(now_s, ticks)) sd_notify(0, "WATCHDOG=1");
+  // The watchdog only once READY is out: nothing before the loop runs.
+  if (ready_sent_ && feeder_.should_ping(now_s, ticks)) sd_notify(0, "WATCHDOG=1");
 }
 
 }  // namespace motioncue
