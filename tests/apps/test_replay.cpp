@@ -23,9 +23,11 @@ Run motioncue_cli(const std::string& args, const fs::path& dir) {
 }
 std::string scenario(const char* name) { return "'" + (test::config_dir() / "scenarios" / name).string() + "'"; }
 
-// A top-level number of summary.json (parsed with nlohmann-json, as every JSON we read).
-double json_number(const std::string& json, const std::string& key) {
-  const nlohmann::json j = nlohmann::json::parse(json);
+// A number of summary.json, top-level or in the object `in` (parsed with nlohmann-json, as
+// every JSON we read).
+double json_number(const std::string& json, const std::string& key, const std::string& in = "") {
+  const nlohmann::json top = nlohmann::json::parse(json);
+  const nlohmann::json& j = in.empty() ? top : top.at(in);
   REQUIRE(j.contains(key));
   return j.at(key).get<double>();
 }
@@ -250,13 +252,13 @@ TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series
   REQUIRE(r.status == 0);
   CHECK_THAT(r.err, Catch::Contains("exceeded the pump's flow or power rating") && Catch::Contains("thesis_case1"));
   const std::string js = test::read_file(dir.path / "r" / "summary.json");
-  CHECK(json_number(js, "pump_flow_exceeded_ticks") > 1000);
-  CHECK(json_number(js, "pump_exceeded_first_s") >= 0.0);
+  CHECK(json_number(js, "pump_flow_exceeded_ticks", "hydraulic_capacity") > 1000);
+  CHECK(json_number(js, "pump_exceeded_first_s", "hydraulic_capacity") >= 0.0);
   const CsvTable t = csv(dir.path / "r" / "timeseries.csv");
   const auto flags = t.numbers("engine_flags");
   long flagged = 0;
   for (double f : flags) flagged += (long(f) & 1024) ? 1 : 0;
-  CHECK(flagged == long(json_number(js, "pump_flow_exceeded_ticks")));
+  CHECK(flagged == long(json_number(js, "pump_flow_exceeded_ticks", "hydraulic_capacity")));
   // The shipped 150 L/min pump: no tick flagged, no warning.
   const Run ok = motioncue_cli("replay --no-figures --scenario " + scenario("thesis_case1.toml") + " --out '" +
                                    (dir.path / "s").string() + "'",
