@@ -63,6 +63,7 @@ add_library(motioncue_config
   config/scenario_config.cpp
   config/engine_config.cpp
   config/csv_table.cpp
+  config/drive_limits.cpp
   config/config_paths.cpp
   config/loaders.cpp
 )
@@ -165,7 +166,7 @@ if(MOTIONCUE_BUILD_DAEMON)
   add_library(motioncue_daemon daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp
                                daemon/daemon.cpp daemon/receive_thread.cpp daemon/udp_receiver.cpp
                                daemon/realtime_thread.cpp daemon/publish_thread.cpp daemon/message_auth.cpp
-                               daemon/lcm_log.cpp daemon/service_notify.cpp)
+                               daemon/lcm_log.cpp daemon/lcm_eventlog_reader.cpp daemon/service_notify.cpp)
   add_library(motioncue::daemon ALIAS motioncue_daemon)
   motioncue_library_properties(motioncue_daemon daemon)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

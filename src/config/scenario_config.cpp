@@ -11,7 +11,7 @@
 
 namespace motioncue {
 
-Scenario load_scenario(const std::filesystem::path& file) {
+Scenario load_scenario(const std::filesystem::path& file, double dt, const DriveLimits& limits) {
   using io::Range;
   io::TomlFile f(file);
   f.root({});
@@ -30,6 +30,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   const std::string description = sc.optional_string("description").value_or("");
   const std::string m = sc.choice("manoeuvre", {"profile", "double_lane_change", "brake_to_stop"});
   const double duration = sc.number("duration_s", {0.0, 24 * 3600.0, true, false});
+  if (const auto why = drive_span_error(0.0, duration, dt, limits)) sc.fail("duration_s", *why);
   const double v0 = sc.number("initial_speed_mps", Range::closed(0.0, 100.0));
   // Only the manoeuvre's own table may be present.
   for (const char* t : {"profile", "double_lane_change", "brake_to_stop"})
@@ -65,9 +66,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
     if (v0 <= 0.0) sc.fail("initial_speed_mps", "is 0; a lane change needs a speed > 0");
   } else {
     auto p = f.section("brake_to_stop", {"start_s", "deceleration_mps2", "onset_s"});
-    s = brake_to_stop_scenario(name, duration, v0, p.number("start_s", Range::non_negative()),
-                               p.number("deceleration_mps2", {0.0, 15.0, true, false}),
-                               p.number("onset_s", {0.01, 5.0, false, false}));
+    const double start = p.number("start_s", Range::non_negative());
+    const double decel = p.number("deceleration_mps2", {0.0, 15.0, true, false});
+    const double onset = p.number("onset_s", {0.01, 5.0, false, false});
+    // The ramp-in must end before the car stops (found by fuzz_scenario: the profile's points
+    // went back in time and the core's invalid_argument escaped the loader).
+    if (onset > v0 / decel)
+      p.fail("onset_s", "is " + detail::fmt(onset) + " s; the car stops " + detail::fmt(v0 / decel) +
+                            " s after the brake starts (initial_speed_mps / deceleration_mps2): onset_s must be at most that");
+    s = brake_to_stop_scenario(name, duration, v0, start, decel, onset);
   }
   s.description = description;
   return s;
@@ -130,7 +137,16 @@ std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, do
     if (cpitch >= 0) v.pitch = t.number(r, cpitch);
     if (cspeed >= 0) v.speed = t.number(r, cspeed);
     v.a_IVo_V = specific_force ? acceleration_from_specific_force(lin, v.roll, v.pitch, options.gravity) : lin;
-    if (r == 0) continue;
+    // The work the drive asks for (its span in time and ticks, its time resolution), row by
+    // row, before the ticks are allocated: after the row's own time checks.
+    const auto span_check = [&] {
+      if (const auto why = drive_span_error(samples.front().time, v.time, dt, options.limits, r + 1 == t.rows()))
+        throw ConfigError(file.string(), t.line_of(r), "time_s", "row " + std::to_string(r + 1) + ": " + *why);
+    };
+    if (r == 0) {
+      span_check();
+      continue;
+    }
     // Time stamps: any intervals, but strictly increasing and no gap the interpolation
     // would bridge with an invented motion.
     const double prev = samples[r - 1].time;
@@ -143,6 +159,7 @@ std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, do
       throw ConfigError(file.string(), t.line_of(r), "time_s",
                         "time goes backwards: " + num(v.time) + " s after " + num(prev) + " s" + where +
                             "; time must increase strictly (a recording of two sessions? replay each alone)");
+    span_check();
     if (v.time - prev > options.max_sample_gap)
       throw ConfigError(file.string(), t.line_of(r), "time_s",
                         "a gap of " + num(v.time - prev) + " s after " + num(prev) + " s" + where + "; at most " +

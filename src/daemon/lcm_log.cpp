@@ -1,10 +1,13 @@
 #include "motioncue/daemon/lcm_log.hpp"
 
-#include <lcm/eventlog.h>
+#include "motioncue/daemon/lcm_eventlog_reader.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <istream>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -65,33 +68,46 @@ std::optional<VehicleState> decode_vehicle_state(const void* data, int size, dou
 }
 }  // namespace
 
-LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
-  if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
-  lcm_eventlog_t* log = lcm_eventlog_create(file.c_str(), "r");
-  if (!log) throw ConfigError(file.string(), 0, "", "cannot open as an LCM log");
+LcmLog read_lcm_log(std::istream& in, const std::string& source, const DaemonParams& params, double gravity) {
+  LcmEventlogReader reader(in, source);
   LcmLog out;
-  long events = 0;
-  while (lcm_eventlog_event_t* e = lcm_eventlog_read_next_event(log)) {
-    ++events;
-    const std::string channel(e->channel, std::size_t(e->channellen));
-    if (channel == params.vehicle_channel) {
+  LcmEventlogReader::Event e;
+  const auto ours = [&](const std::string& c) {
+    return c == params.vehicle_channel || c == params.actuator_channel ||
+           (c == params.feedback_channel && out.commands.empty());
+  };
+  // Our messages are fixed-size and under 1 KiB: an event of our channels larger than 64 KiB
+  // is not one of them (skipped unread, undecodable). Other channels are skipped unread.
+  while (reader.next(e, ours, 64 * 1024)) {
+    const bool vehicle = e.channel == params.vehicle_channel, actuator = e.channel == params.actuator_channel,
+               feedback = e.channel == params.feedback_channel && out.commands.empty();
+    if (!(vehicle || actuator || feedback)) continue;
+    if (e.skipped) {
+      ++out.decode_errors;
+      continue;
+    }
+    const std::vector<unsigned char>& data = e.data;
+    const int n = int(data.size());
+    if (vehicle) {
       std::int64_t seq = 0;
-      if (const auto v = decode_vehicle_state(e->data, int(e->datalen), gravity, seq))
+      if (const auto v = decode_vehicle_state(data.data(), n, gravity, seq))
         out.samples.emplace(seq, *v);  // the first of duplicates, as the daemon accepted it
       else
         ++out.decode_errors;
-    } else if (channel == params.feedback_channel && out.commands.empty()) {
+    } else if (feedback) {
       // The actual lengths the daemon started from (startup "feedback"): the last before
       // its first command.
       actuator_feedback_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen) && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
+      if (m.decode(data.data(), 0, n) == n && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
         LegVector L;
         for (int i = 0; i < int(kLegs); ++i) L[i] = m.length_m[i];
         out.start_lengths = L;
       }
-    } else if (channel == params.actuator_channel) {
+    } else {
       actuator_command_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen)) {
+      const bool decoded = m.decode(data.data(), 0, n) == n;
+      const bool known_state = m.state >= std::int8_t(BaseState::Parked) && m.state <= std::int8_t(BaseState::Starting);
+      if (decoded && known_state && std::isfinite(m.cue_gain) && m.cue_gain >= 0.0 && m.cue_gain <= 1.0) {
         LoggedCommand c;
         c.tick = m.tick;
         c.input_seq = m.input_seq;
@@ -110,11 +126,16 @@ LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& param
         ++out.decode_errors;
       }
     }
-    lcm_eventlog_free_event(e);
   }
-  lcm_eventlog_destroy(log);
-  if (events == 0) throw ConfigError(file.string(), 0, "", "is empty or not an LCM log");
+  if (reader.events() == 0) throw ConfigError(source, 0, "", "is empty: not an LCM log");
   return out;
+}
+
+LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
+  if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file.string(), 0, "", "cannot open the LCM log");
+  return read_lcm_log(in, file.string(), params, gravity);
 }
 
 LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
@@ -125,9 +146,20 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
   if (log.start_lengths && (first == BaseState::Parking || first == BaseState::Fault)) core.start_at(*log.start_lengths);
   VehicleState held;
   bool have = false;
-  std::int64_t prev_tick = log.commands.front().tick - 1;
+  bool first_tick = true;
+  std::int64_t prev_tick = 0;
   for (const LoggedCommand& c : log.commands) {
-    if (c.tick != prev_tick + 1) r.tick_gaps += std::abs(c.tick - prev_tick - 1);
+    // Ticks missing (or repeated, or going back) between consecutive commands: the distance
+    // |tick - (prev + 1)| computed in unsigned arithmetic (a crafted log's ticks span the
+    // whole int64 range), the count saturating.
+    if (!first_tick) {
+      const std::uint64_t next = std::uint64_t(prev_tick) + 1u, t = std::uint64_t(c.tick);
+      const bool after = c.tick > prev_tick;  // then prev + 1 <= tick fits in int64
+      const std::uint64_t d = after ? t - next : next - t;
+      const auto room = std::uint64_t(std::numeric_limits<long>::max() - r.tick_gaps);
+      r.tick_gaps = d >= room ? std::numeric_limits<long>::max() : r.tick_gaps + long(d);
+    }
+    first_tick = false;
     prev_tick = c.tick;
     if (c.input_seq >= 0) {
       const auto it = log.samples.find(c.input_seq);
@@ -153,20 +185,6 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
     if (each) each(o, took);
   }
   return r;
-}
-
-std::vector<VehicleState> log_vehicle_states(const LcmLog& log, double dt) {
-  // Sample and hold at the engine tick, on the senders' clock.
-  std::vector<VehicleState> out;
-  if (log.samples.empty()) return out;
-  const double t0 = log.samples.begin()->second.time, t1 = log.samples.rbegin()->second.time;
-  auto it = log.samples.begin();
-  for (long k = 1; t0 + double(k) * dt <= t1; ++k) {
-    const double t = t0 + double(k) * dt;
-    while (std::next(it) != log.samples.end() && std::next(it)->second.time <= t) ++it;
-    out.push_back(it->second);
-  }
-  return out;
 }
 
 }  // namespace motioncue
