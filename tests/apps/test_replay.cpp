@@ -334,6 +334,8 @@ TEST_CASE("replay: summary.json is valid JSON for any input path, and records th
   CHECK(j.at("motioncue_version").get<std::string>() == MOTIONCUE_VERSION_STRING);
   CHECK(j.at("git_revision").get<std::string>() == motioncue::git_revision());
   CHECK(!j.at("git_revision").get<std::string>().empty());
+}
+
 namespace {
 double max_of_json_array(const std::string& json, const std::string& key) {
   const auto p = json.find("\"" + key + "\":");

@@ -94,6 +94,8 @@ TEST_CASE("config: MOTIONCUE_CONFIG_DIR points default_engine_config_path() at a
   ::unsetenv("MOTIONCUE_CONFIG_DIR");
   // Unset: the build tree's copy beside the test binary (build/bin/../share/motioncue/config).
   CHECK(std::filesystem::exists(default_engine_config_path()));
+}
+
 TEST_CASE("engine config: [input_conditioning] reaches the engine; bad values name the file, line and key",
           "[config][input_conditioning]") {
   const EngineConfig c = load_engine_config(test::config_dir() / "motioncue.toml");
