@@ -43,6 +43,9 @@ if(EXISTS "${prefix}/lib/libmotioncue_core.a")
 endif()
 
 set(cfg "${prefix}/share/motioncue/config")
+# A prefix outside the dynamic loader's paths (not /usr/local/lib, no ldconfig): the programs
+# find the installed libraries through LD_LIBRARY_PATH, as docs/architecture.md tells a vendor.
+set(ENV{LD_LIBRARY_PATH} "${prefix}/lib")
 run("consumer configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DWITH_DAEMON=${daemon_flag})
 run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer")
