@@ -232,11 +232,10 @@ void BridgeRunner::handle_one(const std::uint8_t* data, std::size_t size, std::i
   }
   const bool ok = publisher_->publish(s, receive_time_us);
   if (!ok) {
-    std::uint64_t dummy = 0;
     DecodeResult pr;
     pr.status = DecodeStatus::Parse;
     pr.field = "(lcm_publish failed)";
-    log_.report(opt_.name.c_str(), pr, steady_s(), dummy);
+    log_.report(opt_.name.c_str(), pr, steady_s(), counters_.messages_suppressed);
     return;
   }
   ++counters_.published;

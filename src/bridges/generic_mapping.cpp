@@ -302,8 +302,8 @@ DecodeResult GenericDecoder::decode_csv(std::string_view line, double* values) {
         if (cells_[c] == m_.fields[f].column) idx[f] = int(c);
       all_named = all_named && idx[f] >= 0;
     }
-    double dummy;
-    if (any_named && all_named && !parse_number(cells_[std::size_t(idx[0])], dummy)) {
+    double first_as_number;  // a header's first named cell is not a number; a data line's is
+    if (any_named && all_named && !parse_number(cells_[std::size_t(idx[0])], first_as_number)) {
       csv_index_ = idx;
       have_header_ = true;
       header_taken_ = true;
