@@ -8,6 +8,7 @@ option(MOTIONCUE_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVE
 option(MOTIONCUE_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(MOTIONCUE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(MOTIONCUE_BUILD_DAEMON "Build motioncued and the LCM messages (needs LCM)" ON)
+option(MOTIONCUE_BUILD_PYTHON "Build the Python package motioncue (needs pybind11, Python's headers)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -27,6 +28,14 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixd
              sunmatrixband sunlinsolband)
 find_package(tomlplusplus 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# timeseries.h5 (motioncue replay --format hdf5): Debian's libhdf5-dev (serial), C API only.
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT TARGET hdf5::hdf5)
+  add_library(hdf5::hdf5 INTERFACE IMPORTED)
+  target_include_directories(hdf5::hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(hdf5::hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+  target_compile_definitions(hdf5::hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+endif()
 # The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
 # private static library) and proxsuite's headers (measured against DAQP: docs/cueing.md).
 set(MOTIONCUE_DAQP_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.deps/daqp-0.11.0/csrc" CACHE PATH
@@ -69,6 +78,11 @@ if(MOTIONCUE_BUILD_TESTS OR MOTIONCUE_BUILD_BENCHMARKS)
   find_package(Catch2 2.13 REQUIRED CONFIG)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# ---- the Python package (python/: pybind11 module + pure-Python modules) ------------
+if(MOTIONCUE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- install and export (find_package(motioncue CONFIG)) -------------------------

@@ -27,6 +27,9 @@ packages=(
   iproute2                                  # ip: the multicast route on lo for the UDP tests
   gnuplot-nox                               # figures (PNG via pngcairo)
   python3 python3-venv                      # LCM test client (venv with lcm==1.5.3)
+  libhdf5-dev                               # HDF5 1.10 (C): replay --format hdf5 (timeseries.h5)
+  python3-dev pybind11-dev                  # the Python package's native module motioncue._core (pybind11 2.10)
+  python3-numpy python3-h5py python3-pytest # its arrays, the HDF5 read-back test, its tests (seen by the venv)
 )
 if [[ "${MOTIONCUE_SKIP_APT:-0}" != 1 ]]; then
   missing=()
@@ -52,12 +55,17 @@ fi
 # ---- Python test client: a venv with PyPI's lcm 1.5.3 ------------------------------
 # The daemon links Debian's LCM 1.3.1 (and its lcm-gen); the Python client is written
 # against PyPI's lcm, the same wire protocol (docs/lcm.md).
+# The venv sees the system's site-packages: NumPy, h5py and pytest come from Debian
+# (docs/python.md says why), the venv adds what Debian lacks (lcm 1.5.3, proxsuite).
 venv="$here/.venv"
 py=/usr/bin/python3
 [[ -x "$py" ]] || py=$(command -v python3)
 if [[ ! -x "$venv/bin/python" ]]; then
   say "creating $venv"
-  "$py" -m venv "$venv"
+  "$py" -m venv --system-site-packages "$venv"
+elif ! grep -q "include-system-site-packages = true" "$venv/pyvenv.cfg"; then
+  say "letting $venv see the system's site-packages (Debian's numpy, h5py, pytest)"
+  "$py" -m venv --system-site-packages --upgrade "$venv"
 fi
 if ! "$venv/bin/python" -c "import lcm" 2>/dev/null; then
   say "installing lcm==1.5.3 into $venv"
@@ -99,6 +107,16 @@ if [[ ! -f "$daqp_src/src/daqp.c" ]]; then
   tar -xzf "$here/.deps/daqp-$daqp_version.tar.gz" -C "$here/.deps"
 else
   say "DAQP $daqp_version sources present"
+fi
+
+# ---- the Python package: BUILD/python on the venv's path ------------------------------
+# The build assembles the package motioncue (pure-Python modules, the native _core, the
+# LCM types) in $build_dir/python; a .pth file makes the venv import it from there, so a
+# rebuild is all an edit needs. No console script goes into $venv/bin (docs/python.md).
+site=$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+if [[ "$(cat "$site/motioncue-build.pth" 2>/dev/null)" != "$build_dir/python" ]]; then
+  say "python package: $site/motioncue-build.pth -> $build_dir/python"
+  printf '%s\n' "$build_dir/python" >"$site/motioncue-build.pth"
 fi
 
 # ---- configure and build -------------------------------------------------------

@@ -40,6 +40,7 @@ add_library(motioncue_config STATIC
   config/scenario_config.cpp
   config/engine_config.cpp
   config/csv_table.cpp
+  config/vehicle_csv.cpp
   config/config_paths.cpp
   config/loaders.cpp
 )
@@ -53,6 +54,8 @@ target_link_libraries(motioncue_config PUBLIC motioncue_core
 add_library(motioncue_tools STATIC
   tools/report/gnuplot.cpp
   tools/report/replay.cpp
+  tools/report/timeseries.cpp
+  tools/report/timeseries_hdf5.cpp
   tools/report/summary.cpp
   tools/report/figures.cpp
   tools/evaluation/omct.cpp
@@ -62,7 +65,7 @@ add_library(motioncue::tools ALIAS motioncue_tools)
 set_target_properties(motioncue_tools PROPERTIES EXPORT_NAME tools)
 target_include_directories(motioncue_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motioncue_tools PUBLIC motioncue_core motioncue_config Threads::Threads
-                      PRIVATE $<BUILD_INTERFACE:motioncue_warnings>)
+                      PRIVATE hdf5::hdf5 $<BUILD_INTERFACE:motioncue_warnings>)
 
 # ---- the umbrella ---------------------------------------------------------------------------
 add_library(motioncue INTERFACE)
@@ -99,6 +102,9 @@ if(MOTIONCUE_BUILD_DAEMON)
     DEPENDS ${_lcm_files} ${_lcm_files_v1}
     COMMENT "lcm-gen (LCM ${LCM_VERSION}): C++ and Python bindings of the motioncue messages")
   add_custom_target(motioncue_lcmtypes_gen DEPENDS ${_hpp} ${_py} ${_hpp_v1})
+  # For the Python package (python/CMakeLists.txt: motioncue.lcmtypes).
+  set(MOTIONCUE_LCM_TYPES ${_lcm_types} PARENT_SCOPE)
+  set(MOTIONCUE_LCM_PY_DIR ${_gen}/python PARENT_SCOPE)
   add_library(motioncue_lcmtypes INTERFACE)
   add_dependencies(motioncue_lcmtypes motioncue_lcmtypes_gen)
   target_include_directories(motioncue_lcmtypes INTERFACE $<BUILD_INTERFACE:${_gen}/lcmtypes>)
@@ -111,7 +117,7 @@ if(MOTIONCUE_BUILD_DAEMON)
   add_library(motioncue_daemon STATIC daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp
                                       daemon/daemon.cpp daemon/receive_thread.cpp daemon/udp_receiver.cpp
                                       daemon/realtime_thread.cpp daemon/publish_thread.cpp daemon/message_auth.cpp
-                                      daemon/lcm_log.cpp)
+                                      daemon/lcm_log.cpp daemon/lcm_log_stream.cpp)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(motioncue_daemon PUBLIC motioncue_core motioncue_config motioncue_tools motioncue_lcmtypes
                         Threads::Threads PRIVATE OpenSSL::Crypto motioncue_warnings)

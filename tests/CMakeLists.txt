@@ -65,7 +65,7 @@ if(MOTIONCUE_BUILD_TESTS)
   if(MOTIONCUE_BUILD_DAEMON)
     add_executable(motioncue_daemon_tests daemon/test_state_machine.cpp daemon/test_lockfree.cpp daemon/test_lcm_types.cpp
       daemon/test_input_gate.cpp daemon/test_daemon_security.cpp
-      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp)
+      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_lcm_log_stream.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
     # Real UDP multicast on lo, the Python client (PyPI lcm 1.5.3), lcm-logger, SIGTERM,

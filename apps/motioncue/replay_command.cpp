@@ -9,9 +9,10 @@
 
 #include "motioncue/daemon/daemon_config.hpp"
 #include "commands.hpp"
-#include "motioncue/daemon/lcm_log.hpp"
+#include "motioncue/daemon/lcm_log_stream.hpp"
 #include "motioncue/config/config_paths.hpp"
 #include "motioncue/config/scenario_config.hpp"
+#include "motioncue/config/vehicle_csv.hpp"
 #include "motioncue/tools/replay.hpp"
 
 namespace motioncue::app {
@@ -24,6 +25,7 @@ struct ReplayArgs {
   std::vector<std::string> scenarios, inputs, lcm_logs;
   std::string out;
   int decimate = 1;
+  std::string format = "csv";
   bool no_figures = false;
   bool quiet = false;
   int jobs = 0;
@@ -35,17 +37,23 @@ report::ReplayInput input_for(const std::string& kind, const std::string& path, 
   in.name = fs::path(path).stem().string();
   if (in.name.empty() || in.name.front() == '.')  // the stem names the report folder
     throw ConfigError(path, 0, "", "the file's name \"" + in.name + "\" cannot name a report folder; rename the file");
+  // Streamed: the scenario's half-car runs and the CSV is read as the ticks need them. The
+  // file's header and first rows are checked here, before anything runs.
   if (kind == "scenario") {
     const Scenario s = load_scenario(path);
     in.name = s.name;
-    in.states = scenario_vehicle_states(s, c.vehicle.half_car, c.dt);
+    const HalfCarParams car = c.vehicle.half_car;
+    const double dt = c.dt;
+    in.open = [s, car, dt] { return std::make_unique<ScenarioStates>(s, car, dt); };
   } else {
-    in.states = load_vehicle_csv(path, c.dt);
+    const double dt = c.dt;
+    VehicleCsvReader check(path, dt);
+    in.open = [path, dt] { return std::make_unique<VehicleCsvReader>(path, dt); };
   }
   return in;
 }
 
-void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool figures) {
+void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool figures, const char* ts_file) {
   std::printf("%s: %.1f s simulated, plant %s: engine %.3f s (%.0fx real time), with the time series %.3f s (%.0fx)\n",
               s.name.c_str(), s.duration_s, s.plant_enabled ? "on" : "off", s.wall_time_s, s.real_time_factor,
               s.run_wall_time_s, s.run_real_time_factor);
@@ -55,7 +63,7 @@ void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool fig
   std::printf("  min stroke margin %.1f mm, max leg force %.0f N, guard active %.3f s", s.min_stroke_margin_m * 1e3,
               s.max_leg_force_N, s.guard_active_s);
   if (s.plant_enabled) std::printf(", peak hydraulic power %.1f kW", s.peak_hydraulic_power_W * 1e-3);
-  std::printf("\n  report: %s (summary.json, timeseries.csv%s)\n", fs::absolute(dir).string().c_str(),
+  std::printf("\n  report: %s (summary.json, %s%s)\n", fs::absolute(dir).string().c_str(), ts_file,
               figures ? ", *.png" : "");
   if (s.pump_exceeded_ticks > 0)
     std::fprintf(stderr,
@@ -64,29 +72,34 @@ void print_summary(const report::ReplaySummary& s, const fs::path& dir, bool fig
                  s.name.c_str(), s.pump_exceeded_ticks, s.first_pump_exceeded_s, 10u);
 }
 
+report::TimeseriesFormat format_of(const ReplayArgs& a) {
+  return a.format == "hdf5" ? report::TimeseriesFormat::Hdf5 : report::TimeseriesFormat::Csv;
+}
+
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
   // The daemon's settings of the log's configuration (the engine's come with overrides in `c`).
   const DaemonParams dp = load_daemon_config(engine_config_path(a.engine.config())).daemon;
-  const LcmLog log = read_lcm_log(file, dp, c.platform.gravity);
+  LcmLogStream log(file, dp, c.platform.gravity);  // streamed: memory independent of the log's length
   report::ReplayOptions opt;
   opt.out_dir = a.out;
   opt.decimate = a.decimate;
+  opt.format = format_of(a);
   opt.figures = !a.no_figures;
   opt.progress = !a.quiet;
   MotionCore core(c, dp);
-  report::ReplayRecorder rec(c, fs::path(file).stem().string(), file, log.commands.size(), opt);
-  const LogReplayResult r = replay_lcm_log(core, log, [&](const EngineOutput& o, double took) { rec.record(o, took); });
+  report::ReplayRecorder rec(c, fs::path(file).stem().string(), file, log.expected_commands(), opt);
+  const LogReplayResult r = log.replay(core, [&](const EngineOutput& o, double took) { rec.record(o, took); });
   const report::ReplaySummary s = rec.finish(core.engine());
   const bool same = r.tick_gaps == 0 && r.missing_samples == 0 && r.max_length_diff <= 1e-9 &&
                     r.max_velocity_diff <= 1e-9 && r.max_force_diff <= 1e-9 && r.max_actual_diff <= 1e-9;
-  std::printf("log replay: %ld ticks (%ld missing between logged ticks, %ld without their sample), %zu vehicle samples, "
+  std::printf("log replay: %ld ticks (%ld missing between logged ticks, %ld without their sample), %ld vehicle samples, "
               "%ld undecodable events\n  max difference to the logged commands: length %.3g m, velocity %.3g m/s, "
               "force %.3g N, actual length %.3g m: %s\n",
-              r.ticks, r.tick_gaps, r.missing_samples, log.samples.size(), log.decode_errors, r.max_length_diff,
+              r.ticks, r.tick_gaps, r.missing_samples, log.samples(), log.decode_errors(), r.max_length_diff,
               r.max_velocity_diff, r.max_force_diff, r.max_actual_diff,
               same ? "reproduced (all within 1e-9)" : "DIFFERENT");
-  if (!a.quiet) print_summary(s, a.out, !a.no_figures);
+  if (!a.quiet) print_summary(s, a.out, !a.no_figures, report::timeseries_file_name(format_of(a)));
   return same ? 0 : 3;
 }
 
@@ -140,6 +153,7 @@ int run(const ReplayArgs& a) {
   const bool single = jobs.size() == 1;
   report::ReplayOptions opt;
   opt.decimate = a.decimate;
+  opt.format = format_of(a);
   opt.figures = !a.no_figures;
   opt.progress = !a.quiet && single;
   std::vector<report::ReplaySummary> results(jobs.size());
@@ -169,7 +183,7 @@ int run(const ReplayArgs& a) {
       ++failed;
     } else if (!a.quiet) {
       if (configs.size() > 1) std::printf("[%s] ", configs[jobs[i].config].file.string().c_str());
-      print_summary(results[i], jobs[i].dir, !a.no_figures);
+      print_summary(results[i], jobs[i].dir, !a.no_figures, report::timeseries_file_name(format_of(a)));
     }
   }
   return failed ? 1 : 0;
@@ -186,7 +200,11 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   r->add_option("--lcm-log", a->lcm_logs,
                 "lcm-logger file of the daemon's traffic: re-runs its ticks and checks the logged commands");
   r->add_option("--out", a->out, "Report folder (one sub-folder per drive when there are several)")->required();
-  r->add_option("--decimate", a->decimate, "Write every n-th tick to timeseries.csv")->check(CLI::Range(1, 1000000));
+  r->add_option("--decimate", a->decimate, "Write every n-th tick to the time series")->check(CLI::Range(1, 1000000));
+  r->add_option("--format", a->format,
+                "Time series file: csv (timeseries.csv, the default) or hdf5 (timeseries.h5: a dataset per column, "
+                "units as attributes, chunked and compressed)")
+      ->check(CLI::IsMember({"csv", "hdf5"}));
   r->add_flag("--no-figures", a->no_figures, "Do not draw the PNG figures");
   r->add_flag("--quiet", a->quiet, "No progress bar and no summary on stdout");
   r->add_option("--jobs", a->jobs, "Parallel engines (default: one per core)")->check(CLI::Range(1, 256));

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "motioncue/config/csv_table.hpp"
+#include "motioncue/config/vehicle_csv.hpp"
 #include "toml_reader.hpp"
 
 namespace motioncue {
@@ -72,60 +72,10 @@ Scenario load_scenario(const std::filesystem::path& file) {
 }
 
 std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string(), 0, "", "cannot open the file");
-  const CsvTable t = CsvTable::read(in, file.string());
-  if (t.rows() < 2) throw ConfigError(file.string(), 0, "", "needs at least two data rows (found " + std::to_string(t.rows()) + ")");
-  const int ct = t.require("time_s");
-  const int ca[3] = {t.require("ax_mps2"), t.require("ay_mps2"), t.require("az_mps2")};
-  const int cw[3] = {t.require("wx_radps"), t.require("wy_radps"), t.require("wz_radps")};
-  const int cd[3] = {t.find("dwx_radps2"), t.find("dwy_radps2"), t.find("dwz_radps2")};
-  const int n_dw = (cd[0] >= 0) + (cd[1] >= 0) + (cd[2] >= 0);
-  if (n_dw != 0 && n_dw != 3)
-    throw ConfigError(file.string(), 1, cd[0] < 0 ? "dwx_radps2" : (cd[1] < 0 ? "dwy_radps2" : "dwz_radps2"),
-                      "missing column; give all three of dwx_radps2, dwy_radps2, dwz_radps2 or none");
-  const int croll = t.find("roll_rad"), cpitch = t.find("pitch_rad"), cspeed = t.find("speed_mps");
-  std::vector<VehicleState> samples(t.rows());
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    VehicleState& v = samples[r];
-    v.time = t.number(r, ct);
-    for (int k = 0; k < 3; ++k) {
-      v.a_IVo_V[k] = t.number(r, ca[k]);
-      v.w_IV_V[k] = t.number(r, cw[k]);
-      if (n_dw == 3) v.dw_IV_V[k] = t.number(r, cd[k]);
-    }
-    v.has_angular_acceleration = n_dw == 3;
-    if (croll >= 0) v.roll = t.number(r, croll);
-    if (cpitch >= 0) v.pitch = t.number(r, cpitch);
-    if (cspeed >= 0) v.speed = t.number(r, cspeed);
-    if (r > 0 && !(v.time > samples[r - 1].time))
-      throw ConfigError(file.string(), t.line_of(r), "time_s",
-                        "row " + std::to_string(r + 1) + ": time " + std::to_string(v.time) +
-                            " s is not after the previous row's " + std::to_string(samples[r - 1].time) +
-                            " s; time must increase strictly");
-  }
-  // Linear interpolation at t0 + k·dt.
+  VehicleCsvReader reader(file, dt);
   std::vector<VehicleState> out;
-  const double t0 = samples.front().time, t1 = samples.back().time;
-  out.reserve(std::size_t((t1 - t0) / dt) + 1);
-  std::size_t j = 0;
-  for (long k = 1;; ++k) {
-    const double tk = t0 + double(k) * dt;
-    if (tk > t1 + 1e-9 * dt) break;
-    while (j + 2 < samples.size() && samples[j + 1].time < tk) ++j;
-    const VehicleState& a = samples[j];
-    const VehicleState& b = samples[j + 1];
-    const double u = std::clamp((tk - a.time) / (b.time - a.time), 0.0, 1.0);
-    VehicleState v = a;
-    v.time = tk;
-    v.a_IVo_V = a.a_IVo_V + u * (b.a_IVo_V - a.a_IVo_V);
-    v.w_IV_V = a.w_IV_V + u * (b.w_IV_V - a.w_IV_V);
-    v.dw_IV_V = a.dw_IV_V + u * (b.dw_IV_V - a.dw_IV_V);
-    v.roll = a.roll + u * (b.roll - a.roll);
-    v.pitch = a.pitch + u * (b.pitch - a.pitch);
-    v.speed = a.speed + u * (b.speed - a.speed);
-    out.push_back(v);
-  }
+  out.reserve(reader.expected_ticks());
+  for (VehicleState v; reader.next(v);) out.push_back(v);
   return out;
 }
 

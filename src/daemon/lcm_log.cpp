@@ -1,4 +1,5 @@
 #include "motioncue/daemon/lcm_log.hpp"
+#include "daemon/lcm_log_detail.hpp"
 
 #include <lcm/eventlog.h>
 
@@ -22,7 +23,7 @@
 
 namespace motioncue {
 
-namespace {
+namespace detail {
 // A logged vehicle state of today's type or of round 1's (motioncue_v1: the fingerprints of
 // logs recorded before the round-2 schema change); nullopt when it is neither.
 std::optional<VehicleState> decode_vehicle_state(const void* data, int size, double gravity, std::int64_t& seq) {
@@ -63,7 +64,67 @@ std::optional<VehicleState> decode_vehicle_state(const void* data, int size, dou
   }
   return std::nullopt;
 }
-}  // namespace
+
+std::optional<LoggedCommand> decode_actuator_command(const void* data, int size) {
+  actuator_command_t m{};
+  if (m.decode(data, 0, size) != size) return std::nullopt;
+  LoggedCommand c;
+  c.tick = m.tick;
+  c.input_seq = m.input_seq;
+  c.state = BaseState(m.state);
+  c.cue_gain = m.cue_gain;
+  c.plant_on = m.plant_on != 0;
+  for (int i = 0; i < int(kLegs); ++i) {
+    c.length[i] = m.length_m[i];
+    c.velocity[i] = m.velocity_mps[i];
+    c.force[i] = m.force_N[i];
+    c.actual_length[i] = m.actual_length_m[i];
+    c.load_pressure[i] = m.load_pressure_Pa[i];
+  }
+  return c;
+}
+
+std::optional<LegVector> decode_feedback_lengths(const void* data, int size) {
+  actuator_feedback_t m{};
+  if (m.decode(data, 0, size) != size || !(m.valid & actuator_feedback_t::LENGTH_VALID)) return std::nullopt;
+  LegVector L;
+  for (int i = 0; i < int(kLegs); ++i) L[i] = m.length_m[i];
+  return L;
+}
+
+void LogReplayStep::start(MotionCore& core, const LoggedCommand& first, const std::optional<LegVector>& start_lengths) {
+  if (start_lengths && (first.state == BaseState::Parking || first.state == BaseState::Fault)) core.start_at(*start_lengths);
+  prev_tick = first.tick - 1;
+}
+
+void LogReplayStep::step(MotionCore& core, const LoggedCommand& c, const VehicleState* sample, LogReplayResult& r,
+                         const std::function<void(const EngineOutput&, double)>& each) {
+  if (c.tick != prev_tick + 1) r.tick_gaps += std::abs(c.tick - prev_tick - 1);
+  prev_tick = c.tick;
+  if (c.input_seq >= 0) {
+    if (!sample) {
+      ++r.missing_samples;
+    } else {
+      held = *sample;
+      have = true;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  core.step(c.state, c.cue_gain, held, have);
+  // MPC: the daemon's worker solved each request before its plan was due (else the log
+  // shows a late plan and the replay differs); inline here gives the same plans.
+  core.engine().solve_cueing();
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const EngineOutput& o = core.engine().output();
+  r.max_length_diff = std::max(r.max_length_diff, (o.legs_command.length - c.length).cwiseAbs().maxCoeff());
+  r.max_velocity_diff = std::max(r.max_velocity_diff, (o.legs_command.velocity - c.velocity).cwiseAbs().maxCoeff());
+  r.max_force_diff = std::max(r.max_force_diff, (o.force - c.force).cwiseAbs().maxCoeff());
+  if (c.plant_on) r.max_actual_diff = std::max(r.max_actual_diff, (o.plant.length - c.actual_length).cwiseAbs().maxCoeff());
+  ++r.ticks;
+  if (each) each(o, took);
+}
+}  // namespace detail
+using detail::decode_vehicle_state;
 
 LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& params, double gravity) {
   if (!std::filesystem::is_regular_file(file)) throw ConfigError(file.string(), 0, "", "no such LCM log file");
@@ -83,32 +144,12 @@ LcmLog read_lcm_log(const std::filesystem::path& file, const DaemonParams& param
     } else if (channel == params.feedback_channel && out.commands.empty()) {
       // The actual lengths the daemon started from (startup "feedback"): the last before
       // its first command.
-      actuator_feedback_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen) && (m.valid & actuator_feedback_t::LENGTH_VALID)) {
-        LegVector L;
-        for (int i = 0; i < int(kLegs); ++i) L[i] = m.length_m[i];
-        out.start_lengths = L;
-      }
+      if (const auto L = detail::decode_feedback_lengths(e->data, int(e->datalen))) out.start_lengths = *L;
     } else if (channel == params.actuator_channel) {
-      actuator_command_t m{};
-      if (m.decode(e->data, 0, int(e->datalen)) == int(e->datalen)) {
-        LoggedCommand c;
-        c.tick = m.tick;
-        c.input_seq = m.input_seq;
-        c.state = BaseState(m.state);
-        c.cue_gain = m.cue_gain;
-        c.plant_on = m.plant_on != 0;
-        for (int i = 0; i < int(kLegs); ++i) {
-          c.length[i] = m.length_m[i];
-          c.velocity[i] = m.velocity_mps[i];
-          c.force[i] = m.force_N[i];
-          c.actual_length[i] = m.actual_length_m[i];
-          c.load_pressure[i] = m.load_pressure_Pa[i];
-        }
-        out.commands.push_back(c);
-      } else {
+      if (const auto c = detail::decode_actuator_command(e->data, int(e->datalen)))
+        out.commands.push_back(*c);
+      else
         ++out.decode_errors;
-      }
     }
     lcm_eventlog_free_event(e);
   }
@@ -121,36 +162,11 @@ LogReplayResult replay_lcm_log(MotionCore& core, const LcmLog& log,
                                const std::function<void(const EngineOutput&, double)>& each) {
   if (log.commands.empty()) throw std::runtime_error("the log holds no actuator commands");
   LogReplayResult r;
-  const BaseState first = log.commands.front().state;
-  if (log.start_lengths && (first == BaseState::Parking || first == BaseState::Fault)) core.start_at(*log.start_lengths);
-  VehicleState held;
-  bool have = false;
-  std::int64_t prev_tick = log.commands.front().tick - 1;
+  detail::LogReplayStep replayer;
+  replayer.start(core, log.commands.front(), log.start_lengths);
   for (const LoggedCommand& c : log.commands) {
-    if (c.tick != prev_tick + 1) r.tick_gaps += std::abs(c.tick - prev_tick - 1);
-    prev_tick = c.tick;
-    if (c.input_seq >= 0) {
-      const auto it = log.samples.find(c.input_seq);
-      if (it == log.samples.end()) {
-        ++r.missing_samples;
-      } else {
-        held = it->second;
-        have = true;
-      }
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    core.step(c.state, c.cue_gain, held, have);
-    // MPC: the daemon's worker solved each request before its plan was due (else the log
-    // shows a late plan and the replay differs); inline here gives the same plans.
-    core.engine().solve_cueing();
-    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const EngineOutput& o = core.engine().output();
-    r.max_length_diff = std::max(r.max_length_diff, (o.legs_command.length - c.length).cwiseAbs().maxCoeff());
-    r.max_velocity_diff = std::max(r.max_velocity_diff, (o.legs_command.velocity - c.velocity).cwiseAbs().maxCoeff());
-    r.max_force_diff = std::max(r.max_force_diff, (o.force - c.force).cwiseAbs().maxCoeff());
-    if (c.plant_on) r.max_actual_diff = std::max(r.max_actual_diff, (o.plant.length - c.actual_length).cwiseAbs().maxCoeff());
-    ++r.ticks;
-    if (each) each(o, took);
+    const auto it = c.input_seq >= 0 ? log.samples.find(c.input_seq) : log.samples.end();
+    replayer.step(core, c, it == log.samples.end() ? nullptr : &it->second, r, each);
   }
   return r;
 }

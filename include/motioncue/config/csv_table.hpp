@@ -13,6 +13,40 @@
 
 namespace motioncue {
 
+/// A CSV stream read row by row in constant memory: the header, then one row per
+/// next_row(). Blank lines and '#' comments are skipped; every row must have the header's
+/// number of cells (a truncated last line is an error naming its line).
+class CsvRowReader {
+ public:
+  /// Reads the header from `in` (which must outlive the reader). Throws ConfigError on an
+  /// empty input, a blank or duplicate column name.
+  CsvRowReader(std::istream& in, std::string source);
+  const std::vector<std::string>& header() const noexcept { return header_; }
+  const std::string& source() const noexcept { return source_; }
+  int find(std::string_view name) const noexcept;
+  /// Throws ConfigError listing the columns present if `name` is missing.
+  int require(std::string_view name) const;
+  /// The next data row's cells (trimmed); false at the end of the input.
+  bool next_row(std::vector<std::string>& cells);
+  /// 1-based line of the row last read; data rows read so far.
+  int line() const noexcept { return line_; }
+  std::size_t rows() const noexcept { return rows_; }
+  /// A cell of the row last read as a finite number; throws ConfigError naming the row,
+  /// line and column otherwise.
+  double number(const std::vector<std::string>& cells, int column) const;
+
+ private:
+  std::istream& in_;
+  std::string source_;
+  std::vector<std::string> header_;
+  std::string text_;
+  int line_ = 0;
+  std::size_t rows_ = 0;
+};
+
+/// Splits one CSV line into trimmed cells.
+std::vector<std::string> split_csv_line(const std::string& line);
+
 class CsvTable {
  public:
   /// Reads the whole stream. `source` names it in messages (a path or "stdin").

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// The engine run offline on a recorded or scripted drive, with a report a motion engineer
-/// can judge: DIR/timeseries.csv (per tick), DIR/summary.json and PNG figures reproducing
-/// the thesis's Fig. 4-3 to 4-18 (docs/replay.md). Offline; throws on bad input. Output is
+/// can judge: DIR/timeseries.csv or timeseries.h5 (per tick), DIR/summary.json and PNG
+/// figures reproducing the thesis's Fig. 4-3 to 4-18 (docs/replay.md). The drive is
+/// streamed: memory does not depend on its length. Offline; throws on bad input. Output is
 /// written to a temporary folder and moved into DIR only when the run succeeded, so a run
 /// that fails halfway leaves no half-written file posing as a result.
 
@@ -15,20 +16,26 @@
 #include "motioncue/config/engine_config.hpp"
 #include "motioncue/engine/engine.hpp"
 #include "motioncue/perception/perception_error.hpp"
+#include "motioncue/tools/timeseries.hpp"
+#include "motioncue/vehicle/vehicle_state_source.hpp"
 
 namespace motioncue::report {
 
 struct ReplayInput {
   std::string name;                  ///< shown in titles and summary
   std::string source;                ///< file it came from
-  std::vector<VehicleState> states;  ///< one per engine tick
+  /// Opens the drive's stream, one state per engine tick (each run opens its own). Empty:
+  /// `states` is the drive.
+  std::function<std::unique_ptr<VehicleStateSource>()> open;
+  std::vector<VehicleState> states;  ///< one per engine tick (a short drive given in memory)
 };
 
 struct ReplayOptions {
   std::filesystem::path out_dir;
-  int decimate = 1;          ///< write every n-th tick to timeseries.csv (≥ 1)
+  int decimate = 1;          ///< write every n-th tick to the time series (≥ 1)
   bool figures = true;       ///< draw the PNGs (gnuplot)
   bool progress = true;      ///< a progress bar on stderr when it is a terminal
+  TimeseriesFormat format = TimeseriesFormat::Csv;  ///< timeseries.csv or timeseries.h5
 };
 
 /// The figures of summary.json.
@@ -65,6 +72,32 @@ struct ReplaySummary {
   long status_counts[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< ticks per EngineCode
   bool plant_enabled = true;
 };
+
+/// The summary's figures accumulated tick by tick, without files (ReplayRecorder's, and the
+/// Python package's whole-drive call). add() does not allocate.
+class ReplayScorer {
+ public:
+  ReplayScorer(const EngineConfig& config, std::string name);
+  /// One tick's output and the wall time the tick took (s).
+  void add(const EngineOutput& o, double step_seconds) noexcept;
+  /// The summary so far; `run_wall_time_s`: the whole run's wall time (s).
+  ReplaySummary summary(const Engine& engine, double run_wall_time_s) const;
+  long ticks() const noexcept { return s_.ticks; }
+  double engine_seconds() const noexcept { return engine_seconds_; }
+
+ private:
+  EngineConfig config_;
+  ReplaySummary s_;
+  double engine_seconds_ = 0.0;
+  LegVector lmin_ = LegVector::Constant(1e9), lmax_ = LegVector::Constant(-1e9);
+  PerceptionErrorScorer perception_;
+};
+
+/// Feeds `source` to `engine` tick by tick (step(), then the MPC's inline solve), calling
+/// `on_tick(output, step_seconds)` after each; with MPC preview, the MPC sees the recorded
+/// future through a look-ahead window of the stream (constant memory). Returns the ticks run.
+long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& source,
+               const std::function<void(const EngineOutput&, double)>& on_tick);
 
 /// Runs `input` through a fresh engine built from `config` and writes the report into
 /// options.out_dir (created if needed). Returns the summary.

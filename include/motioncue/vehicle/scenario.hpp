@@ -11,6 +11,7 @@
 
 #include "motioncue/vehicle/half_car.hpp"
 #include "motioncue/vehicle/smooth_profile.hpp"
+#include "motioncue/vehicle/vehicle_state_source.hpp"
 
 namespace motioncue {
 
@@ -41,7 +42,21 @@ Scenario brake_to_stop_scenario(std::string name, double duration, double initia
                                 double deceleration, double onset);
 
 /// The vehicle states of a scenario sampled every dt (s) through the half-car, the first at
-/// t = dt.
+/// t = dt: round(duration/dt) of them, one per next().
+class ScenarioStates final : public VehicleStateSource {
+ public:
+  ScenarioStates(Scenario s, const HalfCarParams& car, double dt);
+  bool next(VehicleState& v) override;
+  std::size_t expected_ticks() const override { return std::size_t(n_); }
+
+ private:
+  Scenario s_;
+  HalfCar car_;
+  double dt_;
+  long n_, i_ = 0;
+};
+
+/// All of ScenarioStates' states at once (a short drive; replay streams them instead).
 std::vector<VehicleState> scenario_vehicle_states(const Scenario& s, const HalfCarParams& car, double dt);
 
 }  // namespace motioncue

@@ -54,16 +54,23 @@ Scenario brake_to_stop_scenario(std::string name, double duration, double initia
   return s;
 }
 
+ScenarioStates::ScenarioStates(Scenario s, const HalfCarParams& car, double dt)
+    : s_(std::move(s)), car_(car, dt), dt_(dt), n_(std::lround(s_.duration / dt)) {
+  car_.reset(s_.initial_speed);
+}
+
+bool ScenarioStates::next(VehicleState& v) {
+  if (i_ >= n_) return false;
+  const double t = double(++i_) * dt_;
+  v = car_.step(s_.accel(t), s_.yaw_rate(t));
+  return true;
+}
+
 std::vector<VehicleState> scenario_vehicle_states(const Scenario& s, const HalfCarParams& car_params, double dt) {
-  HalfCar car(car_params, dt);
-  car.reset(s.initial_speed);
-  const long n = std::lround(s.duration / dt);
+  ScenarioStates states(s, car_params, dt);
   std::vector<VehicleState> out;
-  out.reserve(std::size_t(n));
-  for (long i = 1; i <= n; ++i) {
-    const double t = double(i) * dt;
-    out.push_back(car.step(s.accel(t), s.yaw_rate(t)));
-  }
+  out.reserve(states.expected_ticks());
+  for (VehicleState v; states.next(v);) out.push_back(v);
   return out;
 }
 

@@ -7,11 +7,9 @@
 
 #include "motioncue/config/engine_config.hpp"
 #include "motioncue/tools/replay.hpp"
+#include "motioncue/tools/timeseries.hpp"
 
 namespace motioncue::report {
-
-/// The columns of timeseries.csv, in order.
-const std::vector<std::string>& timeseries_columns();
 
 /// Writes figures.gp into `dir` (which holds plotdata.csv, a thinned copy of the time
 /// series) and runs gnuplot; returns an empty string or what went wrong.

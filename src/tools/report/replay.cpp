@@ -5,7 +5,7 @@
 
 #include <unistd.h>
 
-#include <charconv>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -20,89 +20,10 @@ namespace motioncue::report {
 
 namespace fs = std::filesystem;
 
-// Columns of timeseries.csv (docs/replay.md). Every name carries its unit; write_row()
-// writes them in this order.
-const std::vector<std::string>& timeseries_columns() {
-  static const std::vector<std::string> cols = [] {
-    std::vector<std::string> h{"time_s", "status"};
-    for (const char* c : {"ax_mps2", "ay_mps2", "az_mps2", "wx_radps", "wy_radps", "wz_radps", "speed_mps"}) h.push_back(c);
-    for (const char* c : {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"}) h.push_back(c);
-    for (const char* c : {"x_act_m", "y_act_m", "z_act_m", "roll_act_rad", "pitch_act_rad", "yaw_act_rad"}) h.push_back(c);
-    for (const char* c : {"head_x_m", "head_y_m", "head_z_m"}) h.push_back(c);
-    for (int i = 1; i <= int(kLegs); ++i) {
-      const std::string l = "leg" + std::to_string(i);
-      for (const char* c : {"_length_cmd_m", "_length_m", "_velocity_cmd_mps", "_force_N", "_current_mA", "_pressure_bar"})
-        h.push_back(l + c);
-    }
-    for (const char* pre : {"", "perceived_"})
-      for (const char* who : {"veh", "sim"}) {
-        for (const char* ax : {"x", "y", "z"}) h.push_back(std::string(pre) + "f_" + who + "_" + ax + "_mps2");
-        for (const char* ax : {"x", "y", "z"}) h.push_back(std::string(pre) + "w_" + who + "_" + ax + "_radps");
-      }
-    for (const char* c : {"tilt_pitch_rad", "tilt_roll_rad", "guard_active", "stroke_margin_m", "engine_flags"})
-      h.push_back(c);
-    return h;
-  }();
-  return cols;
-}
-
 namespace {
 
 // The list of the files a report wrote, in its folder (see ReplayRecorder::finish).
 constexpr const char* kManifest = ".motioncue-report";
-
-void write_header(std::FILE* f) {
-  std::string h;
-  for (const auto& c : timeseries_columns()) h += (h.empty() ? "" : ",") + c;
-  h += "\n";
-  std::fputs(h.c_str(), f);
-}
-
-// ",%.9g" without printf's parsing and locale work: std::to_chars with a precision is
-// specified to give printf's digits (a third of the time per number here).
-void put(std::string& line, double v) {
-  char b[40];
-  b[0] = ',';
-  const auto r = std::to_chars(b + 1, b + sizeof b, v, std::chars_format::general, 9);
-  line.append(b, std::size_t(r.ptr - b));
-}
-
-void write_row(std::FILE* f, const EngineOutput& o, std::string& line) {
-  line.clear();
-  char b[64];
-  line.append(b, std::size_t(std::snprintf(b, sizeof b, "%.3f,%d", o.time, int(o.status.code))));
-  for (int k = 0; k < 3; ++k) put(line, o.vehicle.a_IVo_V[k]);
-  for (int k = 0; k < 3; ++k) put(line, o.vehicle.w_IV_V[k]);
-  put(line, o.vehicle.speed);
-  const Vector6 qc = o.command.pose.xyzrpy(), qa = o.actual.pose.xyzrpy();
-  for (int k = 0; k < kPoseAxes; ++k) put(line, qc[k]);
-  for (int k = 0; k < kPoseAxes; ++k) put(line, qa[k]);
-  for (int k = 0; k < 3; ++k) put(line, o.washout.p_head[k]);
-  for (int i = 0; i < int(kLegs); ++i) {
-    put(line, o.legs_command.length[i]);
-    put(line, o.plant.length[i]);
-    put(line, o.legs_command.velocity[i]);
-    put(line, o.force[i]);
-    put(line, o.valve_current[i] * 1e3);
-    put(line, o.plant.pressure[i] * 1e-5);
-  }
-  for (const HeadMotion* h : {&o.vehicle_head, &o.simulator_head}) {
-    for (int k = 0; k < 3; ++k) put(line, h->f_H[k]);
-    for (int k = 0; k < 3; ++k) put(line, h->w_H[k]);
-  }
-  for (const Perceived* p : {&o.perceived_vehicle, &o.perceived_simulator}) {
-    for (int k = 0; k < 3; ++k) put(line, p->f[k]);
-    for (int k = 0; k < 3; ++k) put(line, p->w[k]);
-  }
-  put(line, o.washout.rpy_tilt.y());
-  put(line, o.washout.rpy_tilt.x());
-  line += (o.status.flags & kEngineGuardActive) ? ",1" : ",0";
-  put(line, o.stroke_margin);
-  line += ',';
-  line += std::to_string(o.status.flags);
-  line += '\n';
-  std::fwrite(line.data(), 1, line.size(), f);
-}
 
 class Progress {
  public:
@@ -135,31 +56,70 @@ class Progress {
 
 }  // namespace
 
+ReplayScorer::ReplayScorer(const EngineConfig& c, std::string name)
+    : config_(c),
+      // Perception error; the engine's vestibular models use the thesis's Tables 3-1, 3-2.
+      perception_(PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0.0, 0.0, c.washout.gravity)),
+                  c.dt) {
+  s_.name = std::move(name);
+  s_.plant_enabled = c.plant_enabled;
+}
+
+void ReplayScorer::add(const EngineOutput& o, double step_seconds) noexcept {
+  ReplaySummary& s = s_;
+  engine_seconds_ += step_seconds;
+  s.status_counts[int(o.status.code)] += 1;
+  if (o.status.flags & kEnginePumpExceeded) {
+    if (s.pump_exceeded_ticks++ == 0) s.first_pump_exceeded_s = o.time;
+  }
+  s.max_leg_length_error_m = std::max(s.max_leg_length_error_m, (o.plant.length - o.legs_command.length).cwiseAbs().maxCoeff());
+  s.max_position_error_m =
+      std::max(s.max_position_error_m, (o.actual.pose.p_NoPo_B - o.command.pose.p_NoPo_B).cwiseAbs().maxCoeff());
+  s.max_angle_error_rad =
+      std::max(s.max_angle_error_rad, vector_from_rotation(o.actual.pose.R_BP * o.command.pose.R_BP.transpose()).norm());
+  s.min_stroke_margin_m = std::min(s.min_stroke_margin_m, o.stroke_margin);
+  s.max_leg_force_N = std::max(s.max_leg_force_N, o.force.cwiseAbs().maxCoeff());
+  lmin_ = lmin_.cwiseMin(o.legs_command.length);
+  lmax_ = lmax_.cwiseMax(o.legs_command.length);
+  perception_.add(o.perceived_vehicle, o.perceived_simulator);
+  ++s.ticks;
+}
+
+ReplaySummary ReplayScorer::summary(const Engine& engine, double run_wall_time_s) const {
+  ReplaySummary s = s_;
+  const auto& lim = engine.platform().limits();
+  s.duration_s = double(s.ticks) * config_.dt;
+  s.guard_active_s = double(engine.guard_active_ticks()) * config_.dt;
+  s.command_from_legs_ticks = engine.command_from_legs_ticks();
+  s.wall_time_s = engine_seconds_;
+  s.real_time_factor = engine_seconds_ > 0 ? s.duration_s / engine_seconds_ : 0.0;
+  s.run_wall_time_s = run_wall_time_s;
+  s.run_real_time_factor = s.run_wall_time_s > 0 ? s.duration_s / s.run_wall_time_s : 0.0;
+  s.peak_hydraulic_power_W = config_.plant_enabled ? engine.capacity().peak_supply_power : 0.0;
+  s.stroke_use = (lmax_ - lmin_) / (lim.leg_length_max - lim.leg_length_min);
+  const LegVector& L0 = engine.platform().neutral_lengths();
+  for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k)
+    s.peak_stroke_use[k] = std::max((lmax_[k] - L0[k]) / (lim.leg_length_max - L0[k]),
+                                    (L0[k] - lmin_[k]) / (L0[k] - lim.leg_length_min));
+  s.perception = perception_.scores();
+  return s;
+}
+
 struct ReplayRecorder::Impl {
   EngineConfig config;
   ReplayOptions options;
   ReplayInput meta;  // name and source (no states)
   fs::path tmp;
-  std::FILE* ts = nullptr;
-  std::FILE* pd = nullptr;
-  std::vector<char> buffer = std::vector<char>(1 << 20);
-  std::string line;
+  std::unique_ptr<TimeseriesWriter> ts, pd;
+  std::vector<double> row = std::vector<double>(timeseries_width());
   std::size_t plot_every = 1, i = 0;
-  double engine_seconds = 0.0;
-  LegVector lmin = LegVector::Constant(1e9), lmax = LegVector::Constant(-1e9);
-  // Perception error; the engine's vestibular models use the thesis's Tables 3-1, 3-2.
-  PerceptionErrorScorer perception;
-  ReplaySummary s;
+  ReplayScorer scorer;
   Progress progress;
   bool finished = false;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   Impl(const EngineConfig& c, std::string name, std::string source, std::size_t expected, const ReplayOptions& o)
-      : config(c),
-        options(o),
-        perception(PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0.0, 0.0, c.washout.gravity)),
-                   c.dt),
-        progress(o.progress, double(expected) * c.dt) {
+      : config(c), options(o), scorer(c, name), progress(o.progress, double(expected) * c.dt) {
     if (options.decimate < 1) throw std::invalid_argument("--decimate must be >= 1");
     meta.name = std::move(name);
     meta.source = std::move(source);
@@ -168,21 +128,25 @@ struct ReplayRecorder::Impl {
     tmp = options.out_dir / (".motioncue-partial-" + std::to_string(::getpid()) + "-" + meta.name);
     fs::remove_all(tmp);
     fs::create_directories(tmp);
-    ts = std::fopen((tmp / "timeseries.csv").c_str(), "w");
-    if (!ts) throw std::runtime_error("cannot write " + (tmp / "timeseries.csv").string());
-    std::setvbuf(ts, buffer.data(), _IOFBF, buffer.size());
-    write_header(ts);
-    // The figures read a thinned copy (~2000 rows): gnuplot re-parses its file for every curve.
+    const fs::path file = tmp / timeseries_file_name(options.format);
+    if (options.format == TimeseriesFormat::Hdf5) {
+      Hdf5Options h;
+      h.tick_s = c.dt;
+      h.decimate = options.decimate;
+      h.attributes = {{"name", meta.name}, {"source", meta.source}, {"config", c.file.string()},
+                      {"plant", c.plant_enabled ? to_string(c.servo.plant.integrator) : "off"}};
+      ts = make_hdf5_timeseries_writer(file, h);
+    } else {
+      ts = make_csv_timeseries_writer(file);
+    }
+    // The figures read a thinned copy (~2000 rows): gnuplot re-parses its file for every
+    // curve, so a ten-hour drive plots as fast as a minute's.
     plot_every = std::max<std::size_t>(1, expected / 2000);
-    pd = options.figures ? std::fopen((tmp / "plotdata.csv").c_str(), "w") : nullptr;
-    if (pd) write_header(pd);
-    line.reserve(4096);
-    s.name = meta.name;
-    s.plant_enabled = c.plant_enabled;
+    if (options.figures) pd = make_csv_timeseries_writer(tmp / "plotdata.csv");
   }
   ~Impl() {
-    if (ts) std::fclose(ts);
-    if (pd) std::fclose(pd);
+    ts.reset();
+    pd.reset();
     std::error_code ec;
     if (!finished) fs::remove_all(tmp, ec);
   }
@@ -196,55 +160,25 @@ ReplayRecorder::~ReplayRecorder() = default;
 
 void ReplayRecorder::record(const EngineOutput& o, double step_seconds) {
   Impl& d = *impl_;
-  ReplaySummary& s = d.s;
-  d.engine_seconds += step_seconds;
-  s.status_counts[int(o.status.code)] += 1;
-  if (o.status.flags & kEnginePumpExceeded) {
-    if (s.pump_exceeded_ticks++ == 0) s.first_pump_exceeded_s = o.time;
-  }
-  s.max_leg_length_error_m = std::max(s.max_leg_length_error_m, (o.plant.length - o.legs_command.length).cwiseAbs().maxCoeff());
-  s.max_position_error_m =
-      std::max(s.max_position_error_m, (o.actual.pose.p_NoPo_B - o.command.pose.p_NoPo_B).cwiseAbs().maxCoeff());
-  s.max_angle_error_rad =
-      std::max(s.max_angle_error_rad, vector_from_rotation(o.actual.pose.R_BP * o.command.pose.R_BP.transpose()).norm());
-  s.min_stroke_margin_m = std::min(s.min_stroke_margin_m, o.stroke_margin);
-  s.max_leg_force_N = std::max(s.max_leg_force_N, o.force.cwiseAbs().maxCoeff());
-  d.lmin = d.lmin.cwiseMin(o.legs_command.length);
-  d.lmax = d.lmax.cwiseMax(o.legs_command.length);
-  d.perception.add(o.perceived_vehicle, o.perceived_simulator);
-  if (d.i % std::size_t(d.options.decimate) == 0) write_row(d.ts, o, d.line);
-  if (d.pd && d.i % d.plot_every == 0) write_row(d.pd, o, d.line);
-  if ((d.i & 1023) == 0) d.progress.update(o.time, d.engine_seconds > 0 ? o.time / d.engine_seconds : 0.0);
+  d.scorer.add(o, step_seconds);
+  const bool to_ts = d.i % std::size_t(d.options.decimate) == 0, to_pd = d.pd && d.i % d.plot_every == 0;
+  if (to_ts || to_pd) timeseries_row(o, d.row.data());
+  if (to_ts) d.ts->write(d.row.data());
+  if (to_pd) d.pd->write(d.row.data());
+  if ((d.i & 1023) == 0)
+    d.progress.update(o.time, d.scorer.engine_seconds() > 0 ? o.time / d.scorer.engine_seconds() : 0.0);
   ++d.i;
-  ++s.ticks;
 }
 
 ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   Impl& d = *impl_;
-  ReplaySummary& s = d.s;
-  const bool write_ok = std::ferror(d.ts) == 0;
-  const int rc = std::fclose(d.ts);
-  d.ts = nullptr;
-  if (rc != 0 || !write_ok) throw std::runtime_error("writing " + (d.tmp / "timeseries.csv").string() + " failed");
-  const auto& lim = engine.platform().limits();
-  s.duration_s = double(s.ticks) * d.config.dt;
-  s.guard_active_s = double(engine.guard_active_ticks()) * d.config.dt;
-  s.command_from_legs_ticks = engine.command_from_legs_ticks();
-  s.wall_time_s = d.engine_seconds;
-  s.real_time_factor = d.engine_seconds > 0 ? s.duration_s / d.engine_seconds : 0.0;
-  s.run_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - d.started).count();
-  s.run_real_time_factor = s.run_wall_time_s > 0 ? s.duration_s / s.run_wall_time_s : 0.0;
-  s.peak_hydraulic_power_W = d.config.plant_enabled ? engine.capacity().peak_supply_power : 0.0;
-  s.stroke_use = (d.lmax - d.lmin) / (lim.leg_length_max - lim.leg_length_min);
-  const LegVector& L0 = engine.platform().neutral_lengths();
-  for (Eigen::Index k = 0; k < Eigen::Index(kLegs); ++k)
-    s.peak_stroke_use[k] = std::max((d.lmax[k] - L0[k]) / (lim.leg_length_max - L0[k]),
-                                    (L0[k] - d.lmin[k]) / (L0[k] - lim.leg_length_min));
-  s.perception = d.perception.scores();
+  d.ts->close();
+  const ReplaySummary s =
+      d.scorer.summary(engine, std::chrono::duration<double>(std::chrono::steady_clock::now() - d.started).count());
   write_summary_json(d.tmp / "summary.json", s, d.config, d.meta, engine);
   if (d.pd) {
-    std::fclose(d.pd);
-    d.pd = nullptr;
+    d.pd->close();
+    d.pd.reset();
     const std::string err = draw_replay_figures(d.tmp, s, d.config);
     if (!err.empty()) std::fprintf(stderr, "motioncue: warning: figures not drawn: %s\n", err.c_str());
     fs::remove(d.tmp / "plotdata.csv");
@@ -281,25 +215,100 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
   return s;
 }
 
-ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
-  if (input.states.empty()) throw std::runtime_error(input.source + ": no vehicle samples to replay");
-  ReplayRecorder rec(config, input.name, input.source, input.states.size(), options);
-  Engine engine(config);
-  if (MpcCueing* mpc = engine.mpc(); mpc && config.mpc.prediction == MpcPrediction::Preview) {
+namespace {
+
+// A drive's states with a look-ahead window for the MPC's preview: the states of ticks
+// [tick, tick + window) are in memory, never more.
+class Lookahead {
+ public:
+  Lookahead(VehicleStateSource& source, std::size_t window) : source_(source), ring_(std::max<std::size_t>(1, window)) {}
+  // The state of tick `tick` (1-based, in order); false at the end of the drive.
+  bool at(long tick, const VehicleState*& v) {
+    const std::size_t idx = std::size_t(tick - 1), w = ring_.size();
+    while (!exhausted_ && end_ < idx + w) {
+      if (source_.next(ring_[end_ % w]))
+        ++end_;
+      else
+        exhausted_ = true;
+    }
+    if (idx >= end_) return false;
+    v = &ring_[idx % w];
+    return true;
+  }
+  // The state of a later tick for the preview (false beyond the drive or the window).
+  bool peek(long tick, const VehicleState*& v) const {
+    if (tick < 1) return false;
+    const std::size_t idx = std::size_t(tick - 1);
+    if (idx >= end_ || idx + ring_.size() < end_) return false;
+    v = &ring_[idx % ring_.size()];
+    return true;
+  }
+
+ private:
+  VehicleStateSource& source_;
+  std::vector<VehicleState> ring_;
+  std::size_t end_ = 0;  // states read so far
+  bool exhausted_ = false;
+};
+
+// A drive held in memory as a source.
+class StatesSource final : public VehicleStateSource {
+ public:
+  explicit StatesSource(const std::vector<VehicleState>& states) : states_(states) {}
+  bool next(VehicleState& v) override {
+    if (i_ >= states_.size()) return false;
+    v = states_[i_++];
+    return true;
+  }
+  std::size_t expected_ticks() const override { return states_.size(); }
+
+ private:
+  const std::vector<VehicleState>& states_;
+  std::size_t i_ = 0;
+};
+
+}  // namespace
+
+long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& source,
+               const std::function<void(const EngineOutput&, double)>& on_tick) {
+  MpcCueing* mpc = engine.mpc();
+  const bool preview = mpc && config.mpc.prediction == MpcPrediction::Preview;
+  // The preview reaches at most one horizon past the plan's apply tick (request + delay,
+  // delay < one step): two horizons and two steps of look-ahead cover it.
+  const std::size_t window =
+      preview ? std::size_t(std::ceil((2.0 * config.mpc.horizon_steps() * config.mpc.step + 2.0 * config.mpc.step) /
+                                      config.dt)) + 16
+              : 1;
+  Lookahead ahead(source, window);
+  if (preview) {
     // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1).
-    mpc->set_preview([&input, &config](long tick, HeadMotion& head) {
-      if (tick < 1 || tick > long(input.states.size())) return false;
-      head = head_motion(input.states[std::size_t(tick - 1)], config.vehicle.p_VoH_V, config.washout.gravity);
+    mpc->set_preview([&ahead, &config](long tick, HeadMotion& head) {
+      const VehicleState* v = nullptr;
+      if (!ahead.peek(tick, v)) return false;
+      head = head_motion(*v, config.vehicle.p_VoH_V, config.washout.gravity);
       return true;
     });
   }
   using clock = std::chrono::steady_clock;
-  for (const VehicleState& v : input.states) {
+  long tick = 0;
+  for (const VehicleState* v = nullptr; ahead.at(tick + 1, v);) {
+    ++tick;
     const auto t0 = clock::now();
-    engine.step(v);
+    engine.step(*v);
     engine.solve_cueing();  // the MPC's solve, inline (its plan applies `delay` ticks later, as in the daemon)
-    rec.record(engine.output(), std::chrono::duration<double>(clock::now() - t0).count());
+    on_tick(engine.output(), std::chrono::duration<double>(clock::now() - t0).count());
   }
+  if (preview) mpc->set_preview({});
+  return tick;
+}
+
+ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
+  std::unique_ptr<VehicleStateSource> source =
+      input.open ? input.open() : std::make_unique<StatesSource>(input.states);
+  if (source->expected_ticks() == 0) throw std::runtime_error(input.source + ": no vehicle samples to replay");
+  ReplayRecorder rec(config, input.name, input.source, source->expected_ticks(), options);
+  Engine engine(config);
+  run_drive(engine, config, *source, [&rec](const EngineOutput& o, double took) { rec.record(o, took); });
   return rec.finish(engine);
 }
 

@@ -1,0 +1,170 @@
+// timeseries.h5: one chunked, compressed 1-D dataset per column (docs/replay.md).
+#include <hdf5.h>
+
+#include <mutex>
+#include <stdexcept>
+
+#include "motioncue/tools/timeseries.hpp"
+
+namespace motioncue::report {
+
+namespace {
+
+// Debian's libhdf5 is built without its thread-safe option, and replay writes several
+// reports from parallel threads: every HDF5 call of this file holds this lock.
+std::mutex& hdf5_lock() {
+  static std::mutex m;
+  return m;
+}
+
+void check(herr_t rc, const std::string& what) {
+  if (rc < 0) throw std::runtime_error(what);
+}
+hid_t checked(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error(what);
+  return id;
+}
+
+// A variable-length UTF-8 string type (h5py reads it as str).
+hid_t string_type() {
+  const hid_t t = checked(H5Tcopy(H5T_C_S1), "H5Tcopy");
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+void string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  const hid_t t = string_type(), s = H5Screate(H5S_SCALAR);
+  const hid_t a = checked(H5Acreate2(obj, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name);
+  const char* v = value.c_str();
+  const herr_t rc = H5Awrite(a, t, &v);
+  H5Aclose(a);
+  H5Sclose(s);
+  H5Tclose(t);
+  check(rc, "attribute " + name);
+}
+
+void number_attribute(hid_t obj, const std::string& name, double value) {
+  const hid_t s = H5Screate(H5S_SCALAR);
+  const hid_t a = checked(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name);
+  const herr_t rc = H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(a);
+  H5Sclose(s);
+  check(rc, "attribute " + name);
+}
+
+class Hdf5Writer final : public TimeseriesWriter {
+ public:
+  Hdf5Writer(const std::filesystem::path& file, const Hdf5Options& o) : file_(file), chunk_(o.chunk_rows) {
+    if (chunk_ < 1) throw std::invalid_argument("HDF5 chunk_rows must be >= 1");
+    const auto& table = timeseries_table();
+    buffer_.assign(table.size(), std::vector<double>(chunk_));
+    std::lock_guard<std::mutex> lock(hdf5_lock());
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as exceptions naming the file
+    file_id_ = checked(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create " + file.string());
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = chunk_;
+    const hid_t space = H5Screate_simple(1, &zero, &unlimited);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    check(H5Pset_chunk(dcpl, 1, &chunk), "H5Pset_chunk");
+    if (o.deflate_level > 0) {
+      check(H5Pset_shuffle(dcpl), "H5Pset_shuffle");
+      check(H5Pset_deflate(dcpl, unsigned(o.deflate_level)), "H5Pset_deflate");
+    }
+    // No chunk cache: whole chunks are written as they fill (a cache per column would hold
+    // a megabyte each).
+    const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+    H5Pset_chunk_cache(dapl, H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT);
+    for (const TimeseriesColumn& c : table) {
+      const hid_t type = c.kind == ColumnKind::Integer ? H5T_STD_I64LE : H5T_IEEE_F64LE;
+      const hid_t d = H5Dcreate2(file_id_, c.name.c_str(), type, space, H5P_DEFAULT, dcpl, dapl);
+      if (d < 0) break;
+      datasets_.push_back(d);
+      string_attribute(d, "units", c.unit);
+    }
+    H5Pclose(dapl);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    if (datasets_.size() != table.size()) throw std::runtime_error("cannot create the datasets of " + file.string());
+    // The root: the column order, the tick and the decimation, and the caller's strings.
+    {
+      const hid_t t = string_type();
+      const hsize_t n = table.size();
+      const hid_t s = H5Screate_simple(1, &n, nullptr);
+      const hid_t a = checked(H5Acreate2(file_id_, "columns", t, s, H5P_DEFAULT, H5P_DEFAULT), "attribute columns");
+      std::vector<const char*> names;
+      for (const auto& c : table) names.push_back(c.name.c_str());
+      const herr_t rc = H5Awrite(a, t, names.data());
+      H5Aclose(a);
+      H5Sclose(s);
+      H5Tclose(t);
+      check(rc, "attribute columns");
+    }
+    number_attribute(file_id_, "tick_s", o.tick_s);
+    number_attribute(file_id_, "decimate", double(o.decimate));
+    number_attribute(file_id_, "row_period_s", o.tick_s * double(o.decimate));
+    for (const auto& [k, v] : o.attributes) string_attribute(file_id_, k, v);
+  }
+
+  ~Hdf5Writer() override {
+    std::lock_guard<std::mutex> lock(hdf5_lock());
+    close_ids();
+  }
+
+  void write(const double* row) override {
+    for (std::size_t k = 0; k < buffer_.size(); ++k) buffer_[k][filled_] = row[k];
+    if (++filled_ == chunk_) flush();
+  }
+
+  void close() override {
+    flush();
+    std::lock_guard<std::mutex> lock(hdf5_lock());
+    const bool ok = close_ids();
+    if (!ok) throw std::runtime_error("writing " + file_.string() + " failed");
+  }
+
+ private:
+  void flush() {
+    if (filled_ == 0) return;
+    std::lock_guard<std::mutex> lock(hdf5_lock());
+    const hsize_t start = written_, count = filled_, total = written_ + filled_;
+    const hid_t mem = H5Screate_simple(1, &count, nullptr);
+    bool ok = true;
+    for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
+      ok = H5Dset_extent(datasets_[k], &total) >= 0;
+      const hid_t fs = H5Dget_space(datasets_[k]);
+      ok = ok && fs >= 0 && H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, nullptr, &count, nullptr) >= 0;
+      ok = ok && H5Dwrite(datasets_[k], H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, buffer_[k].data()) >= 0;
+      if (fs >= 0) H5Sclose(fs);
+    }
+    H5Sclose(mem);
+    if (!ok) throw std::runtime_error("writing " + file_.string() + " failed (disk full?)");
+    written_ = total;
+    filled_ = 0;
+  }
+
+  bool close_ids() {
+    bool ok = true;
+    for (hid_t d : datasets_) ok = H5Dclose(d) >= 0 && ok;
+    datasets_.clear();
+    if (file_id_ >= 0) ok = H5Fclose(file_id_) >= 0 && ok;
+    file_id_ = -1;
+    return ok;
+  }
+
+  std::filesystem::path file_;
+  std::size_t chunk_;
+  hid_t file_id_ = -1;
+  std::vector<hid_t> datasets_;
+  std::vector<std::vector<double>> buffer_;  // per column, one chunk
+  std::size_t filled_ = 0;
+  hsize_t written_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<TimeseriesWriter> make_hdf5_timeseries_writer(const std::filesystem::path& file,
+                                                              const Hdf5Options& options) {
+  return std::make_unique<Hdf5Writer>(file, options);
+}
+
+}  // namespace motioncue::report
