@@ -81,10 +81,19 @@ fi
 proxsuite_version=0.8.0
 if ! "$venv/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('proxsuite') != '$proxsuite_version')" 2>/dev/null; then
   say "installing proxsuite==$proxsuite_version (headers and CMake config) into $venv"
-  "$venv/bin/pip" install -q "proxsuite==$proxsuite_version"
+  # --no-deps: only its headers and CMake config are used; its Python dependencies (NumPy 2,
+  # SciPy) would shadow Debian's NumPy, against which Debian's h5py is built.
+  "$venv/bin/pip" install -q --no-deps "proxsuite==$proxsuite_version"
 else
   say "proxsuite $proxsuite_version present"
 fi
+# A venv made before: proxsuite's NumPy and SciPy went into it; Debian's serve the package.
+for dep in numpy scipy; do
+  if [[ -n "$(ls -d "$venv"/lib/python3*/site-packages/"$dep" 2>/dev/null)" ]]; then
+    say "removing $dep from $venv (proxsuite's unused dependency; Debian's python3-numpy serves)"
+    "$venv/bin/pip" uninstall -q -y "$dep"
+  fi
+done
 proxsuite_dir=$("$venv/bin/python" - <<'PY'
 import pathlib, site
 for d in site.getsitepackages():

@@ -334,7 +334,8 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ConfigError& e) {
-      py::object err = config_error(e.what());
+      const py::object cls = py::reinterpret_borrow<py::object>(config_error.ptr());
+      py::object err = cls(e.what());
       err.attr("file") = e.file();
       err.attr("line") = e.line();
       err.attr("key") = e.key();

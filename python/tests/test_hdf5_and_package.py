@@ -49,7 +49,7 @@ def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_pa
             elif name == "time_s":
                 assert np.abs(values - table[:, k]).max() < 5.1e-4
             else:  # the CSV rounds to 9 significant digits; HDF5 keeps every bit
-                assert np.allclose(values, table[:, k], rtol=2e-9, atol=1e-300), name
+                assert np.allclose(values, table[:, k], rtol=1e-8, atol=1e-300), name
     # The summaries agree (timings aside).
     import json
     a = json.loads((tmp_path / "csv" / "summary.json").read_text())
