@@ -47,8 +47,11 @@ report::ReplayInput input_for(const std::string& kind, const std::string& path, 
     in.open = [s, car, dt] { return std::make_unique<ScenarioStates>(s, car, dt); };
   } else {
     const double dt = c.dt;
-    VehicleCsvReader check(path, dt);
-    in.open = [path, dt] { return std::make_unique<VehicleCsvReader>(path, dt); };
+    const VehicleCsvOptions options{c.washout.gravity, c.input.max_sample_gap};
+    std::vector<std::string> warnings;
+    VehicleCsvReader check(path, dt, options, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "motioncue: warning: %s\n", w.c_str());
+    in.open = [path, dt, options] { return std::make_unique<VehicleCsvReader>(path, dt, options); };
   }
   return in;
 }

@@ -154,6 +154,8 @@ py::dict summary_dict(const report::ReplaySummary& s) {
   d["peak_hydraulic_power_W"] = s.peak_hydraulic_power_W;
   d["guard_active_s"] = s.guard_active_s;
   d["command_from_legs_ticks"] = s.command_from_legs_ticks;
+  d["guard_first_active_s"] = s.first_guard_active_s;
+  d["input_spike_ticks"] = s.input_spike_ticks;
   d["pump_exceeded_ticks"] = s.pump_exceeded_ticks;
   d["first_pump_exceeded_s"] = s.first_pump_exceeded_s;
   d["engine_wall_time_s"] = s.wall_time_s;

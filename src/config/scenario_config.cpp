@@ -71,8 +71,9 @@ Scenario load_scenario(const std::filesystem::path& file) {
   return s;
 }
 
-std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt) {
-  VehicleCsvReader reader(file, dt);
+std::vector<VehicleState> load_vehicle_csv(const std::filesystem::path& file, double dt, const VehicleCsvOptions& options,
+                                           std::vector<std::string>* warnings) {
+  VehicleCsvReader reader(file, dt, options, warnings);
   std::vector<VehicleState> out;
   out.reserve(reader.expected_ticks());
   for (VehicleState v; reader.next(v);) out.push_back(v);

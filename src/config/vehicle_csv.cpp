@@ -2,10 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "motioncue/vehicle/specific_force.hpp"
 
 namespace motioncue {
 
 namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
 
 // The time of the file's last data row, read from its end (false if it cannot be parsed:
 // the row is then checked, and reported, when the stream reaches it).
@@ -37,16 +46,36 @@ bool last_row_time(const std::filesystem::path& file, int time_column, std::size
 
 }  // namespace
 
-VehicleCsvReader::VehicleCsvReader(const std::filesystem::path& file, double dt)
-    : source_(file.string()), dt_(dt), buffer_(1 << 20) {
+VehicleCsvReader::VehicleCsvReader(const std::filesystem::path& file, double dt, const VehicleCsvOptions& options,
+                                   std::vector<std::string>* warnings)
+    : source_(file.string()), dt_(dt), options_(options), buffer_(1 << 20) {
   in_.rdbuf()->pubsetbuf(buffer_.data(), std::streamsize(buffer_.size()));
   in_.open(file);
   if (!in_) throw ConfigError(source_, 0, "", "cannot open the file");
   csv_ = std::make_unique<CsvRowReader>(in_, source_);
   const CsvRowReader& t = *csv_;
   ct_ = t.require("time_s");
+  // The linear motion: CG acceleration (gravity excluded) or specific force (gravity
+  // included, as an IMU reads it), exactly one of the two.
+  const char* const acc_names[3] = {"ax_mps2", "ay_mps2", "az_mps2"};
+  const char* const sf_names[3] = {"fx_mps2", "fy_mps2", "fz_mps2"};
+  int acc_given = -1, sf_given = -1;
   for (int k = 0; k < 3; ++k) {
-    ca_[k] = t.require(std::string("a") + "xyz"[k] + "_mps2");
+    if (acc_given < 0 && t.find(acc_names[k]) >= 0) acc_given = k;
+    if (sf_given < 0 && t.find(sf_names[k]) >= 0) sf_given = k;
+  }
+  if (acc_given >= 0 && sf_given >= 0)
+    throw ConfigError(source_, 1, std::string(acc_names[acc_given]) + ", " + sf_names[sf_given],
+                      "both acceleration (ax_mps2, ay_mps2, az_mps2: gravity excluded) and specific force (fx_mps2, "
+                      "fy_mps2, fz_mps2: gravity included, as an IMU reads it) columns; give exactly one of the two sets");
+  if (acc_given < 0 && sf_given < 0)
+    throw ConfigError(source_, 1, "ax_mps2",
+                      "missing column; give the CG's acceleration ax_mps2, ay_mps2, az_mps2 (gravity excluded) or its "
+                      "specific force fx_mps2, fy_mps2, fz_mps2 (gravity included, as an IMU reads it)");
+  specific_force_ = sf_given >= 0;
+  const char* const* lin_names = specific_force_ ? sf_names : acc_names;
+  for (int k = 0; k < 3; ++k) {
+    ca_[k] = t.require(lin_names[k]);
     cw_[k] = t.require(std::string("w") + "xyz"[k] + "_radps");
     cd_[k] = t.find(std::string("dw") + "xyz"[k] + "_radps2");
   }
@@ -61,6 +90,32 @@ VehicleCsvReader::VehicleCsvReader(const std::filesystem::path& file, double dt)
   if (!read_sample(a_) || !read_sample(b_))
     throw ConfigError(source_, 0, "", "needs at least two data rows (found " + std::to_string(csv_->rows()) + ")");
   t0_ = a_.time;
+  // Acceleration columns carrying gravity: an IMU's specific force given as acceleration
+  // would be cued as a sustained 1 g heave. The first 2 s, read on their own.
+  if (!specific_force_ && warnings) {
+    std::ifstream head(file);
+    CsvRowReader r(head, source_);
+    std::vector<std::string> cells;
+    double sum = 0.0, last = t0_;
+    int n = 0;
+    while (r.next_row(cells)) {
+      const double tr = r.number(cells, ct_);
+      if (tr > t0_ + 2.0) {
+        last = t0_ + 2.0;
+        break;
+      }
+      sum += r.number(cells, ca_[2]);
+      ++n;
+      last = tr;
+    }
+    const double mean = sum / n;
+    if (std::abs(mean - options_.gravity) <= 0.1 * options_.gravity)
+      warnings->push_back(source_ + ": az_mps2 averages " + num(mean) + " m/s² over the first " +
+                          num(std::min(2.0, last - t0_)) +
+                          " s, within 10 % of g: this looks like specific force (gravity included, as an IMU reads "
+                          "it), which would be cued as a sustained 1 g heave; if it is, name the columns fx_mps2, "
+                          "fy_mps2, fz_mps2");
+  }
   // The ticks: k ≥ 1 with t₀ + k·dt ≤ t₁ (+ 1e-9·dt), t₁ the last row's time.
   double t1 = 0.0;
   if (last_row_time(file, ct_, t.header().size(), t1) && t1 >= b_.time) {
@@ -82,8 +137,9 @@ bool VehicleCsvReader::read_sample(VehicleState& v) {
   const CsvRowReader& t = *csv_;
   VehicleState s;
   s.time = t.number(cells_, ct_);
+  Vector3 lin;
   for (int k = 0; k < 3; ++k) {
-    s.a_IVo_V[k] = t.number(cells_, ca_[k]);
+    lin[k] = t.number(cells_, ca_[k]);
     s.w_IV_V[k] = t.number(cells_, cw_[k]);
     if (has_dw_) s.dw_IV_V[k] = t.number(cells_, cd_[k]);
   }
@@ -91,12 +147,28 @@ bool VehicleCsvReader::read_sample(VehicleState& v) {
   if (croll_ >= 0) s.roll = t.number(cells_, croll_);
   if (cpitch_ >= 0) s.pitch = t.number(cells_, cpitch_);
   if (cspeed_ >= 0) s.speed = t.number(cells_, cspeed_);
-  if (t.rows() > 1 && !(s.time > last_time_))
-    throw ConfigError(source_, t.line(), "time_s",
-                      "row " + std::to_string(t.rows()) + ": time " + std::to_string(s.time) +
-                          " s is not after the previous row's " + std::to_string(last_time_) +
-                          " s; time must increase strictly");
+  s.a_IVo_V = specific_force_ ? acceleration_from_specific_force(lin, s.roll, s.pitch, options_.gravity) : lin;
+  if (t.rows() > 1) {
+    // Time stamps: any intervals, but strictly increasing and no gap the interpolation
+    // would bridge with an invented motion.
+    const double prev = last_time_;
+    const std::string where = " (line " + std::to_string(last_line_) + ")";
+    if (s.time == prev)
+      throw ConfigError(source_, t.line(), "time_s",
+                        "duplicate time stamp " + num(s.time) + " s, the same as the row before" + where +
+                            "; time must increase strictly");
+    if (s.time < prev)
+      throw ConfigError(source_, t.line(), "time_s",
+                        "time goes backwards: " + num(s.time) + " s after " + num(prev) + " s" + where +
+                            "; time must increase strictly (a recording of two sessions? replay each alone)");
+    if (s.time - prev > options_.max_sample_gap)
+      throw ConfigError(source_, t.line(), "time_s",
+                        "a gap of " + num(s.time - prev) + " s after " + num(prev) + " s" + where + "; at most " +
+                            num(options_.max_sample_gap) +
+                            " s between samples (the engine file's [input_conditioning] max_sample_gap_s)");
+  }
   last_time_ = s.time;
+  last_line_ = t.line();
   v = s;
   return true;
 }

@@ -11,16 +11,20 @@
 #include <vector>
 
 #include "motioncue/config/csv_table.hpp"
+#include "motioncue/config/scenario_config.hpp"
 #include "motioncue/vehicle/vehicle_state_source.hpp"
 
 namespace motioncue {
 
 /// The states at t₀ + k·dt, k ≥ 1, up to the last row's time, linearly interpolated
-/// between the rows (load_vehicle_csv() is all of them at once).
+/// between the rows; columns, checks and warnings as load_vehicle_csv() (which is all of
+/// them at once): each row is checked when the stream reaches it.
 class VehicleCsvReader final : public VehicleStateSource {
  public:
-  /// Opens `file`, reads the header and the first two rows (throws ConfigError).
-  VehicleCsvReader(const std::filesystem::path& file, double dt);
+  /// Opens `file`, reads the header and the first two rows (throws ConfigError); with
+  /// `warnings`, the az-looks-like-g check reads the first 2 s now.
+  VehicleCsvReader(const std::filesystem::path& file, double dt, const VehicleCsvOptions& options = {},
+                   std::vector<std::string>* warnings = nullptr);
   bool next(VehicleState& v) override;
   /// Exact when the file's last row can be read from its end; else estimated from the size.
   std::size_t expected_ticks() const override { return expected_; }
@@ -30,6 +34,9 @@ class VehicleCsvReader final : public VehicleStateSource {
 
   std::string source_;
   double dt_;
+  VehicleCsvOptions options_;
+  bool specific_force_ = false;
+  int last_line_ = 0;
   std::vector<char> buffer_;
   std::ifstream in_;
   std::unique_ptr<CsvRowReader> csv_;

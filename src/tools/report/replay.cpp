@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "motioncue/tools/gnuplot.hpp"
+#include "motioncue/vehicle/angular_acceleration.hpp"
+#include "motioncue/vehicle/input_conditioning.hpp"
 #include "tools/report/figures.hpp"
 #include "tools/report/json_writer.hpp"
 
@@ -69,6 +71,8 @@ void ReplayScorer::add(const EngineOutput& o, double step_seconds) noexcept {
   ReplaySummary& s = s_;
   engine_seconds_ += step_seconds;
   s.status_counts[int(o.status.code)] += 1;
+  if ((o.status.flags & kEngineGuardActive) && s.first_guard_active_s < 0.0) s.first_guard_active_s = o.time;
+  if (o.status.flags & kEngineInputSpike) ++s.input_spike_ticks;
   if (o.status.flags & kEnginePumpExceeded) {
     if (s.pump_exceeded_ticks++ == 0) s.first_pump_exceeded_s = o.time;
   }
@@ -218,35 +222,56 @@ ReplaySummary ReplayRecorder::finish(const Engine& engine) {
 namespace {
 
 // A drive's states with a look-ahead window for the MPC's preview: the states of ticks
-// [tick, tick + window) are in memory, never more.
+// [tick, tick + window) are in memory, never more. With `preview`, each state's head
+// motion as the cueing will get it (through the same input conditioning, run over the
+// states in order as they are read: deterministic, so the engine's own conditioning gives
+// these same values when it reaches them).
 class Lookahead {
  public:
-  Lookahead(VehicleStateSource& source, std::size_t window) : source_(source), ring_(std::max<std::size_t>(1, window)) {}
+  Lookahead(VehicleStateSource& source, std::size_t window, const EngineConfig& config, bool preview)
+      : source_(source),
+        config_(config),
+        preview_(preview),
+        ring_(std::max<std::size_t>(1, window)),
+        heads_(preview ? ring_.size() : 0),
+        conditioning_(config.input, config.dt, config.washout.gravity) {}
   // The state of tick `tick` (1-based, in order); false at the end of the drive.
   bool at(long tick, const VehicleState*& v) {
     const std::size_t idx = std::size_t(tick - 1), w = ring_.size();
     while (!exhausted_ && end_ < idx + w) {
-      if (source_.next(ring_[end_ % w]))
+      VehicleState& s = ring_[end_ % w];
+      if (source_.next(s)) {
+        if (preview_) {
+          VehicleState c = s;
+          if (!c.has_angular_acceleration) c.dw_IV_V = dw_.update(c);
+          heads_[end_ % w] = head_motion(conditioning_.step(c), config_.vehicle.p_VoH_V, config_.washout.gravity);
+        }
         ++end_;
-      else
+      } else {
         exhausted_ = true;
+      }
     }
     if (idx >= end_) return false;
     v = &ring_[idx % w];
     return true;
   }
-  // The state of a later tick for the preview (false beyond the drive or the window).
-  bool peek(long tick, const VehicleState*& v) const {
-    if (tick < 1) return false;
+  // The conditioned head motion of a later tick (false beyond the drive or the window).
+  bool peek(long tick, HeadMotion& head) const {
+    if (tick < 1 || !preview_) return false;
     const std::size_t idx = std::size_t(tick - 1);
     if (idx >= end_ || idx + ring_.size() < end_) return false;
-    v = &ring_[idx % ring_.size()];
+    head = heads_[idx % ring_.size()];
     return true;
   }
 
  private:
   VehicleStateSource& source_;
+  const EngineConfig& config_;
+  bool preview_;
   std::vector<VehicleState> ring_;
+  std::vector<HeadMotion> heads_;
+  AngularAccelerationEstimate dw_;
+  InputConditioning conditioning_;
   std::size_t end_ = 0;  // states read so far
   bool exhausted_ = false;
 };
@@ -279,15 +304,11 @@ long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& s
       preview ? std::size_t(std::ceil((2.0 * config.mpc.horizon_steps() * config.mpc.step + 2.0 * config.mpc.step) /
                                       config.dt)) + 16
               : 1;
-  Lookahead ahead(source, window);
+  Lookahead ahead(source, window, config, preview);
   if (preview) {
-    // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1).
-    mpc->set_preview([&ahead, &config](long tick, HeadMotion& head) {
-      const VehicleState* v = nullptr;
-      if (!ahead.peek(tick, v)) return false;
-      head = head_motion(*v, config.vehicle.p_VoH_V, config.washout.gravity);
-      return true;
-    });
+    // Preview: the MPC sees the recorded future of the drive (tick t is sample t − 1), as
+    // the cueing will get it.
+    mpc->set_preview([&ahead](long tick, HeadMotion& head) { return ahead.peek(tick, head); });
   }
   using clock = std::chrono::steady_clock;
   long tick = 0;
