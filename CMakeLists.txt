@@ -20,6 +20,7 @@ set(MOTIONCUE_INSTALL_PYTHONDIR "${_python_site}" CACHE STRING
     "Where the Python LCM types (motioncue/lcmtypes) are installed, relative to the prefix (PYTHONPATH=<prefix>/this)")
 set(MOTIONCUE_INSTALL_SYSTEMDDIR "lib/systemd/system" CACHE STRING
     "Where the systemd unit is installed, relative to the prefix (systemd reads /usr/local/lib/systemd/system and /lib/systemd/system)")
+option(MOTIONCUE_BUILD_PYTHON "Build the Python package motioncue (needs pybind11, Python's headers)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -41,6 +42,15 @@ find_package(tomlplusplus 3.3 REQUIRED CONFIG)
 # Every JSON written or read (summary.json; the tests read it): nlohmann-json, header-only.
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# timeseries.h5 (motioncue replay --format hdf5): Debian's libhdf5-dev (serial), C API only.
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT TARGET hdf5::hdf5)
+  add_library(hdf5::hdf5 INTERFACE IMPORTED)
+  target_include_directories(hdf5::hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(hdf5::hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+  target_compile_definitions(hdf5::hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+endif()
+set(MOTIONCUE_HDF5_LIBRARIES "${HDF5_C_LIBRARIES}")  # for the installed package's config
 # The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
 # private static library) and proxsuite's headers (measured against DAQP: docs/cueing.md).
 set(MOTIONCUE_DAQP_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.deps/daqp-0.11.0/csrc" CACHE PATH
@@ -114,6 +124,11 @@ if(MOTIONCUE_BUILD_TESTS OR MOTIONCUE_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
+# ---- the Python package (python/: pybind11 module + pure-Python modules) ------------
+if(MOTIONCUE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # ---- install and export (find_package(motioncue CONFIG), pkg-config) --------------------
 install(DIRECTORY include/motioncue DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/motioncue/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/motioncue)
@@ -143,13 +158,13 @@ file(RELATIVE_PATH MOTIONCUE_PC_PREFIX_FROM_PCDIR "/prefix/${CMAKE_INSTALL_LIBDI
 set(_sundials_libs "-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband")
 if(BUILD_SHARED_LIBS)
   set(MOTIONCUE_PC_REQUIRES "")
-  set(MOTIONCUE_PC_REQUIRES_PRIVATE "tomlplusplus")
+  set(MOTIONCUE_PC_REQUIRES_PRIVATE "tomlplusplus hdf5-serial")
   set(MOTIONCUE_PC_LIBS "")
   set(MOTIONCUE_PC_LIBS_PRIVATE "-lmotioncue_daqp ${_sundials_libs} -lm")
   set(MOTIONCUE_PC_DAEMON_REQUIRES "")
   set(MOTIONCUE_PC_DAEMON_REQUIRES_PRIVATE "libcrypto libsystemd")
 else()
-  set(MOTIONCUE_PC_REQUIRES "tomlplusplus")
+  set(MOTIONCUE_PC_REQUIRES "tomlplusplus hdf5-serial")
   set(MOTIONCUE_PC_REQUIRES_PRIVATE "")
   set(MOTIONCUE_PC_LIBS "-lmotioncue_daqp ${_sundials_libs} -lm")
   set(MOTIONCUE_PC_LIBS_PRIVATE "")

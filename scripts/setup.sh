@@ -39,6 +39,8 @@ packages=(
   python3 python3-venv                      # LCM test client (venv with lcm==1.5.3)
   clang libclang-rt-14-dev                  # Clang 14 and its runtimes: ASan+UBSan, TSan, libFuzzer (docs/testing.md)
   libomp-14-dev                             # OpenMP for Clang: SUNDIALS's CMake config requires it
+  libhdf5-dev                               # HDF5 1.10 (C): replay --format hdf5 (timeseries.h5)
+  python3-dev                               # Python's headers: the native module motioncue._core
 )
 if [[ "${MOTIONCUE_SKIP_APT:-0}" != 1 ]]; then
   missing=()
@@ -64,12 +66,18 @@ fi
 # ---- Python test client: a venv with PyPI's lcm 1.5.3 ------------------------------
 # The daemon links Debian's LCM 1.3.1 (and its lcm-gen); the Python client is written
 # against PyPI's lcm, the same wire protocol (docs/lcm.md).
+# Everything Python beyond the interpreter is in the venv, pinned (NumPy, h5py, pytest
+# included: Debian's h5py is built against Debian's NumPy 1.24, which Dask and pyarrow have
+# outgrown; docs/python.md says why).
 venv="$here/.venv"
 py=/usr/bin/python3
 [[ -x "$py" ]] || py=$(command -v python3)
 if [[ ! -x "$venv/bin/python" ]]; then
   say "creating $venv"
   "$py" -m venv "$venv"
+elif grep -q "include-system-site-packages = true" "$venv/pyvenv.cfg"; then
+  say "making $venv see only its own packages (a venv made by an earlier setup saw Debian's)"
+  "$py" -m venv --upgrade "$venv"
 fi
 if ! "$venv/bin/python" -c "import lcm" 2>/dev/null; then
   say "installing lcm==1.5.3 into $venv"
@@ -78,13 +86,14 @@ else
   say "python client venv: lcm present"
 fi
 
-# ---- the Python package (python/motioncue: sweeps and tuning, docs/sweeps.md) ---------------
+# ---- the Python package's dependencies (docs/python.md, docs/sweeps.md) ---------------------
 # Dask (LocalCluster and remote schedulers), pyarrow (Parquet tables: Debian 12 has no
-# pyarrow), Optuna (the tuner) and pytest (their tests, tests/python), pinned; docs/sweeps.md
-# says why PyPI (one consistent set in the venv beside pyarrow). The package itself is pure
-# Python in python/: a .pth file makes it importable from the venv (no copy, no console
-# script), so `.venv/bin/python -m motioncue.sweep` runs the working tree's code.
-py_requirements=("dask[distributed]==2026.8.0" "distributed==2026.8.0" "optuna==5.0.0" "pyarrow==26.0.1" "numpy==2.4.6" "pytest==9.2.0")
+# pyarrow), Optuna (the tuner), NumPy, h5py and pandas (the HDF5 time series read back) and
+# pytest (the package's tests), pinned: one consistent set from PyPI, since Debian's NumPy 1.24
+# is older than Dask and pyarrow accept; and pybind11 (headers and CMake config, for
+# motioncue._core): Debian's 2.10 predates NumPy 2 and writes NumPy 2's arrays wrongly.
+py_requirements=("dask[distributed]==2026.8.0" "distributed==2026.8.0" "optuna==5.0.0" "pyarrow==26.0.1" "numpy==2.4.6"
+                 "pytest==9.2.0" "h5py==3.16.0" "pandas==3.1.2" "pybind11==2.13.6")
 if ! "$venv/bin/python" - "${py_requirements[@]}" <<'PY' 2>/dev/null
 import importlib.metadata as m, re, sys
 for req in sys.argv[1:]:
@@ -98,11 +107,9 @@ then
 else
   say "python sweep/tune packages present"
 fi
-site_dir=$("$venv/bin/python" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
-if [[ "$(cat "$site_dir/motioncue-python.pth" 2>/dev/null)" != "$here/python" ]]; then
-  say "making $here/python importable from $venv ($site_dir/motioncue-python.pth)"
-  printf '%s\n' "$here/python" > "$site_dir/motioncue-python.pth"
-fi
+# An earlier setup made the source folder python/ importable; the package now lives in the
+# build tree (below), with the native module beside the pure-Python modules.
+rm -f "$venv"/lib/python3*/site-packages/motioncue-python.pth
 
 # ---- PyPI-only C++ packages, into the project's prefix -------------------------------
 # proxsuite (the MPC's QP solver, header-only, BSD-2; docs/cueing.md says why): Debian 12 has
@@ -111,7 +118,9 @@ fi
 proxsuite_version=0.8.0
 if ! "$venv/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('proxsuite') != '$proxsuite_version')" 2>/dev/null; then
   say "installing proxsuite==$proxsuite_version (headers and CMake config) into $venv"
-  "$venv/bin/pip" install -q "proxsuite==$proxsuite_version"
+  # --no-deps: only its headers and CMake config are used, not its Python module (whose
+  # dependency SciPy is large and used by nothing here).
+  "$venv/bin/pip" install -q --no-deps "proxsuite==$proxsuite_version"
 else
   say "proxsuite $proxsuite_version present"
 fi
@@ -154,6 +163,16 @@ else
   say "DAQP $daqp_version sources present"
 fi
 
+# ---- the Python package: BUILD/python on the venv's path ------------------------------
+# The build assembles the package motioncue (pure-Python modules, the native _core, the
+# LCM types) in $build_dir/python; a .pth file makes the venv import it from there, so a
+# rebuild is all an edit needs. No console script goes into $venv/bin (docs/python.md).
+site=$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+if [[ "$(cat "$site/motioncue-build.pth" 2>/dev/null)" != "$build_dir/python" ]]; then
+  say "python package: $site/motioncue-build.pth -> $build_dir/python"
+  printf '%s\n' "$build_dir/python" >"$site/motioncue-build.pth"
+fi
+
 # ---- configure and build -------------------------------------------------------
 generator=()
 if [[ ! -f "$build_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
@@ -162,7 +181,9 @@ fi
 san_dir=""
 [[ "${MOTIONCUE_SANITIZERS:-0}" != 0 ]] && san_dir="$build_dir/sanitize"
 say "configuring $build_dir"
+pybind11_dir=$("$venv/bin/python" -m pybind11 --cmakedir)
 cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" \
+  -Dpybind11_DIR="$pybind11_dir" -DPython_EXECUTABLE="$venv/bin/python" \
   -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" -DMOTIONCUE_SANITIZER_BUILD_DIR="$san_dir" >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
 say "building with $jobs jobs"

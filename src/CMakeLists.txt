@@ -64,6 +64,7 @@ add_library(motioncue_config
   config/engine_config.cpp
   config/csv_table.cpp
   config/drive_limits.cpp
+  config/vehicle_csv.cpp
   config/config_paths.cpp
   config/loaders.cpp
 )
@@ -80,6 +81,8 @@ target_link_libraries(motioncue_config PUBLIC motioncue_core
 add_library(motioncue_tools
   tools/report/gnuplot.cpp
   tools/report/replay.cpp
+  tools/report/timeseries.cpp
+  tools/report/timeseries_hdf5.cpp
   tools/report/summary.cpp
   tools/report/figures.cpp
   tools/evaluation/omct.cpp
@@ -89,7 +92,7 @@ add_library(motioncue::tools ALIAS motioncue_tools)
 motioncue_library_properties(motioncue_tools tools)
 target_include_directories(motioncue_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motioncue_tools PUBLIC motioncue_core motioncue_config Threads::Threads
-                      PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:motioncue_warnings>)
+                      PRIVATE hdf5::hdf5 $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:motioncue_warnings>)
 
 # ---- the umbrella ---------------------------------------------------------------------------
 add_library(motioncue INTERFACE)
@@ -150,6 +153,9 @@ if(MOTIONCUE_BUILD_DAEMON)
   endif()
   add_custom_target(motioncue_lcmtypes_gen ALL DEPENDS ${_gen_outputs})
   # The generated C++ types: header-only, on LCM (pkg-config), with the flag they need.
+  # For the Python package (python/CMakeLists.txt copies motioncue/lcmtypes into it).
+  set(MOTIONCUE_LCM_TYPES ${_lcm_types} PARENT_SCOPE)
+  set(MOTIONCUE_LCM_PY_DIR ${_gen}/python PARENT_SCOPE)
   add_library(motioncue_lcmtypes INTERFACE)
   add_library(motioncue::lcmtypes ALIAS motioncue_lcmtypes)
   set_target_properties(motioncue_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
@@ -166,7 +172,8 @@ if(MOTIONCUE_BUILD_DAEMON)
   add_library(motioncue_daemon daemon/daemon_params.cpp daemon/daemon_config.cpp daemon/motion_core.cpp
                                daemon/daemon.cpp daemon/receive_thread.cpp daemon/udp_receiver.cpp
                                daemon/realtime_thread.cpp daemon/publish_thread.cpp daemon/message_auth.cpp
-                               daemon/lcm_log.cpp daemon/lcm_eventlog_reader.cpp daemon/service_notify.cpp)
+                               daemon/lcm_log.cpp daemon/lcm_log_stream.cpp daemon/lcm_eventlog_reader.cpp
+                               daemon/service_notify.cpp)
   add_library(motioncue::daemon ALIAS motioncue_daemon)
   motioncue_library_properties(motioncue_daemon daemon)
   target_include_directories(motioncue_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

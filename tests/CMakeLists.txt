@@ -69,7 +69,8 @@ if(MOTIONCUE_BUILD_TESTS)
   if(MOTIONCUE_BUILD_DAEMON)
     add_executable(motioncue_daemon_tests daemon/test_state_machine.cpp daemon/test_lockfree.cpp daemon/test_lcm_types.cpp
       daemon/test_input_gate.cpp daemon/test_daemon_security.cpp
-      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_service_notify.cpp daemon/test_lcm_log.cpp)
+      daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_service_notify.cpp daemon/test_lcm_log.cpp
+      daemon/test_lcm_log_stream.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
     # The simulator bridges (issue 18): golden packets from the public protocol descriptions,
@@ -254,9 +255,10 @@ endif()
 if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     add_test(NAME python_sweep_and_tune
-             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tune.py)
     set_tests_properties(python_sweep_and_tune PROPERTIES LABELS python TIMEOUT 600
-                         ENVIRONMENT "MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>")
+                         ENVIRONMENT "MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
   else()
     message(STATUS "no ${PROJECT_SOURCE_DIR}/.venv (scripts/setup.sh makes it): the Python sweep tests are not registered")
   endif()

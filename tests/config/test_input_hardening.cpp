@@ -73,11 +73,11 @@ TEST_CASE("csv: a header of a million columns is checked for duplicates in linea
 
 TEST_CASE("drive limits: span, ticks and time resolution", "[config][hardening]") {
   const DriveLimits l;
-  CHECK_FALSE(drive_span_error(0.0, 3600.0, 1e-3, l));
-  CHECK(drive_span_error(0.0, 3600.001, 1e-3, l));
+  CHECK_FALSE(drive_span_error(0.0, 36000.0, 1e-3, l));  // ten hours: the default bound
+  CHECK(drive_span_error(0.0, 36000.001, 1e-3, l));
   CHECK(drive_span_error(0.0, 1e300, 1e-3, l));
   CHECK(drive_span_error(0.0, HUGE_VAL, 1e-3, l));
-  CHECK(drive_span_error(0.0, 10.0, 1e-6, l));  // 1e7 ticks
+  CHECK(drive_span_error(0.0, 40.0, 1e-6, l));  // 4e7 ticks
   CHECK_FALSE(drive_span_error(0.0, 0.5e-3, 1e-3, l, /*complete=*/false));
   CHECK(drive_span_error(0.0, 0.5e-3, 1e-3, l));  // shorter than a tick
   // Unix time in seconds resolves 0.24 us: fine at 1 ms; the same in ms (1.7e12 "s") does not.

@@ -1,4 +1,4 @@
-# The shared-library build: the libraries alone (no apps, tests, benchmarks or Java: the
+# The shared-library build: the libraries alone (no apps, tests, benchmarks, Python or Java: the
 # smallest build that has every library) configured with -DBUILD_SHARED_LIBS=ON, installed
 # into a fresh prefix, each library checked for its SONAME (SOVERSION major.minor), and the
 # consumer of tests/install built against it with find_package and with pkg-config, and run.
@@ -15,7 +15,7 @@ else()
 endif()
 run("shared configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${build}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
     -DBUILD_SHARED_LIBS=ON -DMOTIONCUE_BUILD_APPS=OFF -DMOTIONCUE_BUILD_TESTS=OFF -DMOTIONCUE_BUILD_BENCHMARKS=OFF
-    -DMOTIONCUE_LCM_JAVA=OFF -DMOTIONCUE_BUILD_DAEMON=${daemon_flag} -Dproxsuite_DIR=${proxsuite_DIR}
+    -DMOTIONCUE_LCM_JAVA=OFF -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_BUILD_DAEMON=${daemon_flag} -Dproxsuite_DIR=${proxsuite_DIR}
     -DMOTIONCUE_DAQP_SOURCE_DIR=${DAQP_DIR})
 run("shared build" ${CMAKE_COMMAND} --build "${build}" --parallel 2)
 run("shared install" ${CMAKE_COMMAND} --install "${build}" --prefix "${prefix}")

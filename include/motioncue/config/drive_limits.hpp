@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// A bound on the work a drive may ask for (issue 20). A scenario's duration_s or a recorded
-/// drive's time span is turned into one VehicleState per engine tick (112 bytes each) before
-/// the replay runs, so a two-line file could ask for days of ticks and gigabytes; and time
+/// A bound on the work a drive may ask for (issue 20). Replay streams its input (memory does
+/// not depend on the drive's length), but a two-line file could still ask for days of engine
+/// ticks, hours of CPU and a time series of terabytes; and time
 /// stamps so large that a double cannot resolve the tick (near 1e17 s the spacing of
 /// doubles is 16 s) would be replayed as a different drive. Both are refused before anything
 /// is allocated, by the loader, with the file, line and key (docs/config.md).
@@ -14,8 +14,8 @@
 namespace motioncue {
 
 struct DriveLimits {
-  double max_duration_s = 3600.0;      ///< s, the longest drive (replay --max-duration-s)
-  std::int64_t max_ticks = 3'600'000;  ///< engine ticks (replay --max-ticks): 1 h at 1 kHz, about 400 MB of samples
+  double max_duration_s = 36000.0;      ///< s, the longest drive (replay --max-duration-s): 10 h
+  std::int64_t max_ticks = 36'000'000;  ///< engine ticks (replay --max-ticks): 10 h at 1 kHz
 };
 
 /// Why a drive from time t0 to t1 (s, the sender's clock) sampled every dt (s) may not be
