@@ -7,7 +7,10 @@ find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.13 REQUIRED CONFIG)  # PyPI, in the venv (scripts/setup.sh): NumPy 2 support
 
 set(_pkg ${PROJECT_BINARY_DIR}/python/motioncue)
-pybind11_add_module(motioncue_python MODULE src/core_module.cpp)
+# NO_EXTRAS: no link-time optimisation of the whole engine into the module (a serial LTO link,
+# for a module whose hot loop is one C++ call into the already optimised libraries).
+pybind11_add_module(motioncue_python MODULE NO_EXTRAS src/core_module.cpp)
+set_target_properties(motioncue_python PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 set_target_properties(motioncue_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${_pkg})
 target_link_libraries(motioncue_python PRIVATE motioncue::motioncue motioncue_warnings)
 target_compile_definitions(motioncue_python PRIVATE

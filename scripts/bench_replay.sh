@@ -44,6 +44,7 @@ PY
     echo "1h plant=$plant csv decimate 100: $(measure "$work/r1_$plant" --input "$h1" --plant "$plant" --decimate 100 --no-figures)"
     echo "1h plant=$plant hdf5 every tick: $(measure "$work/h1_$plant" --input "$h1" --plant "$plant" --format hdf5 --no-figures)"
   done
+  echo "1h plant=off hdf5 every tick, no compression: $(measure "$work/z1_off" --input "$h1" --plant off --format hdf5 --hdf5-deflate 0 --no-figures)"
   echo "1h plant=off hdf5 every tick, figures: $(measure "$work/f1_off" --input "$h1" --plant off --format hdf5)"
   if [[ "${BENCH_LONG:-1}" == 1 ]]; then
     h10=$(drive 36000)

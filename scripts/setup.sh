@@ -202,6 +202,7 @@ if [[ -n "$san_dir" ]]; then
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_C_FLAGS_SANITIZE="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only" \
     -DMOTIONCUE_SANITIZE=address,undefined -DMOTIONCUE_FUZZ=ON -DMOTIONCUE_BUILD_BENCHMARKS=OFF \
+    -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_LCM_JAVA=OFF \
     -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
   say "building $san_dir with $jobs jobs"
   cmake --build "$san_dir" --parallel "$jobs"

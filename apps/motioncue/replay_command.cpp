@@ -26,6 +26,7 @@ struct ReplayArgs {
   std::string out;
   int decimate = 1;
   std::string format = "csv";
+  int hdf5_deflate = 1;
   bool no_figures = false;
   bool quiet = false;
   int jobs = 0;
@@ -90,6 +91,7 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   opt.out_dir = a.out;
   opt.decimate = a.decimate;
   opt.format = format_of(a);
+  opt.hdf5_deflate = a.hdf5_deflate;
   opt.figures = !a.no_figures;
   opt.progress = !a.quiet;
   MotionCore core(c, dp);
@@ -159,6 +161,7 @@ int run(const ReplayArgs& a) {
   report::ReplayOptions opt;
   opt.decimate = a.decimate;
   opt.format = format_of(a);
+  opt.hdf5_deflate = a.hdf5_deflate;
   opt.figures = !a.no_figures;
   opt.progress = !a.quiet && single;
   std::vector<report::ReplaySummary> results(jobs.size());
@@ -215,6 +218,10 @@ void add_replay_command(CLI::App& app, int& exit_code) {
                 "Time series file: csv (timeseries.csv, the default) or hdf5 (timeseries.h5: a dataset per column, "
                 "units as attributes, chunked and compressed)")
       ->check(CLI::IsMember({"csv", "hdf5"}));
+  r->add_option("--hdf5-deflate", a->hdf5_deflate,
+                "timeseries.h5's compression: shuffle + deflate level 1-9, or 0 for none (default 1; 0 is faster and "
+                "its file larger: docs/engine.md)")
+      ->check(CLI::Range(0, 9));
   r->add_flag("--no-figures", a->no_figures, "Do not draw the PNG figures");
   r->add_flag("--quiet", a->quiet, "No progress bar and no summary on stdout");
   r->add_option("--max-duration-s", a->limits.max_duration_s,

@@ -36,6 +36,7 @@ struct ReplayOptions {
   bool figures = true;       ///< draw the PNGs (gnuplot)
   bool progress = true;      ///< a progress bar on stderr when it is a terminal
   TimeseriesFormat format = TimeseriesFormat::Csv;  ///< timeseries.csv or timeseries.h5
+  int hdf5_deflate = 1;      ///< timeseries.h5's shuffle + deflate level, 0 (none: fastest) to 9
 };
 
 /// The figures of summary.json.

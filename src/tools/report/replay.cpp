@@ -138,6 +138,7 @@ struct ReplayRecorder::Impl {
       Hdf5Options h;
       h.tick_s = c.dt;
       h.decimate = options.decimate;
+      h.deflate_level = options.hdf5_deflate;
       h.attributes = {{"name", meta.name}, {"source", meta.source}, {"config", c.file.string()},
                       {"plant", c.plant_enabled ? to_string(c.servo.plant.integrator) : "off"}};
       ts = make_hdf5_timeseries_writer(file, h);

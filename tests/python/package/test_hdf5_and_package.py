@@ -58,6 +58,21 @@ def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_pa
         assert a[key] == b[key]
 
 
+def test_hdf5_without_compression_holds_the_same_bits(cli, source_dir, tmp_path):
+    replay(cli, source_dir, tmp_path / "z1", "--plant", "off", "--format", "hdf5")
+    replay(cli, source_dir, tmp_path / "z0", "--plant", "off", "--format", "hdf5", "--hdf5-deflate", "0")
+    with h5py.File(tmp_path / "z1" / "timeseries.h5", "r") as a, h5py.File(tmp_path / "z0" / "timeseries.h5", "r") as b:
+        assert list(a.attrs["columns"]) == list(b.attrs["columns"])
+        for name in a.attrs["columns"]:
+            assert a[name].compression == "gzip" and b[name].compression is None and not b[name].shuffle, name
+            assert b[name].chunks is not None, name
+            assert np.array_equal(a[name][:], b[name][:]), name
+    assert (tmp_path / "z0" / "timeseries.h5").stat().st_size > (tmp_path / "z1" / "timeseries.h5").stat().st_size
+    r = subprocess.run([cli, "replay", "--scenario", str(source_dir / "config/scenarios/thesis_case2.toml"), "--out",
+                        str(tmp_path / "bad"), "--format", "hdf5", "--hdf5-deflate", "10"], capture_output=True, text=True)
+    assert r.returncode != 0 and "--hdf5-deflate" in r.stderr and not (tmp_path / "bad").exists()
+
+
 def test_hdf5_is_readable_by_pandas_through_h5py(cli, source_dir, tmp_path):
     pd = pytest.importorskip("pandas")
     replay(cli, source_dir, tmp_path / "h5", "--plant", "off", "--format", "hdf5", "--decimate", "10")
