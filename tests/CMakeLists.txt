@@ -1,5 +1,14 @@
 include(Catch)
 
+# In a sanitizer tree (MOTIONCUE_SANITIZE) the Catch2 tests tagged [slow] -- those over 1.5 s
+# in Release, numerics run 20x slower and more under ASan+UBSan -- are not registered unless
+# MOTIONCUE_SANITIZE_SLOW is ON (docs/testing.md): the short ones reach the same code.
+option(MOTIONCUE_SANITIZE_SLOW "In a sanitizer tree, also register the [slow] Catch2 tests" OFF)
+set(_catch_spec "")
+if(MOTIONCUE_SANITIZE AND NOT MOTIONCUE_SANITIZE_SLOW)
+  set(_catch_spec TEST_SPEC "~[slow]")
+endif()
+
 # Shared test support: custom Catch2 main with --random-count, platform helpers.
 add_library(motioncue_test_support STATIC support/main.cpp support/test_support.cpp)
 target_include_directories(motioncue_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -43,7 +52,7 @@ if(MOTIONCUE_BUILD_TESTS)
     tools/test_gnuplot.cpp
   )
   target_link_libraries(motioncue_tests PRIVATE motioncue_test_support)
-  catch_discover_tests(motioncue_tests)
+  catch_discover_tests(motioncue_tests ${_catch_spec})
 
   # Hydraulic plant and leg servo (issue 4).
   add_executable(motioncue_hydraulics_tests
@@ -57,13 +66,13 @@ if(MOTIONCUE_BUILD_TESTS)
     servo/test_tracking.cpp
   )
   target_link_libraries(motioncue_hydraulics_tests PRIVATE motioncue_servo_support)
-  catch_discover_tests(motioncue_hydraulics_tests)
+  catch_discover_tests(motioncue_hydraulics_tests ${_catch_spec})
 
   # Objective cueing evaluation: OMCT and perception error (issue 7).
   add_executable(motioncue_evaluation_tests evaluation/test_omct.cpp evaluation/test_perception_error.cpp
     evaluation/test_tunings.cpp)
   target_link_libraries(motioncue_evaluation_tests PRIVATE motioncue_test_support)
-  catch_discover_tests(motioncue_evaluation_tests)
+  catch_discover_tests(motioncue_evaluation_tests ${_catch_spec})
 
   # The daemon (issue 6): state machine, hand-offs, motion core, in-process over memq://.
   if(MOTIONCUE_BUILD_DAEMON)
@@ -72,12 +81,12 @@ if(MOTIONCUE_BUILD_TESTS)
       daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_service_notify.cpp daemon/test_lcm_log.cpp
       daemon/test_lcm_log_stream.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
-    catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: ")
+    catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: " ${_catch_spec})
     # The simulator bridges (issue 18): golden packets from the public protocol descriptions,
     # the generic mappings, the runner's counters, and end to end into the daemon.
     add_executable(motioncue_bridge_tests bridges/test_bridges.cpp bridges/test_bridge_daemon.cpp)
     target_link_libraries(motioncue_bridge_tests PRIVATE motioncue_test_support motioncue_bridges)
-    catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_")
+    catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_" ${_catch_spec})
     # The three commands as a user runs them (dry runs, exit codes, SIGTERM, UDP on lo).
     add_test(NAME bridge_commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/bridge_cli.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
     set_tests_properties(bridge_commands PROPERTIES TIMEOUT 120 LABELS bridge)
@@ -129,7 +138,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_sources(motioncue_alloc_tests PRIVATE daemon/test_daemon_no_allocation.cpp)
     target_link_libraries(motioncue_alloc_tests PRIVATE motioncue_daemon)
   endif()
-  catch_discover_tests(motioncue_alloc_tests TEST_PREFIX "alloc: ")
+  catch_discover_tests(motioncue_alloc_tests TEST_PREFIX "alloc: " ${_catch_spec})
   endif()
 
   if(MOTIONCUE_BUILD_APPS)
@@ -137,7 +146,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_link_libraries(motioncue_cli_tests PRIVATE motioncue_test_support)
     target_compile_definitions(motioncue_cli_tests PRIVATE MOTIONCUE_CLI="$<TARGET_FILE:motioncue_cli>")
     add_dependencies(motioncue_cli_tests motioncue_cli motioncue_config_copy)
-    catch_discover_tests(motioncue_cli_tests)
+    catch_discover_tests(motioncue_cli_tests ${_catch_spec})
 
     # The refactoring guard: Cases 1 and 2, plant on and off, byte-identical time series and
     # equal summaries against tests/data/baseline (regenerated only by a change meant to
@@ -153,7 +162,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_link_libraries(motioncue_evaluation_cli_tests PRIVATE motioncue_test_support)
     target_compile_definitions(motioncue_evaluation_cli_tests PRIVATE MOTIONCUE_CLI="$<TARGET_FILE:motioncue_cli>")
     add_dependencies(motioncue_evaluation_cli_tests motioncue_cli motioncue_config_copy)
-    catch_discover_tests(motioncue_evaluation_cli_tests)
+    catch_discover_tests(motioncue_evaluation_cli_tests ${_catch_spec})
   endif()
 endif()
 

@@ -37,7 +37,7 @@ CsvTable csv(const fs::path& file) {
 }
 }  // namespace
 
-TEST_CASE("replay: thesis Case 1 with the hydraulic plant writes a full report", "[replay][thesis]") {
+TEST_CASE("replay: thesis Case 1 with the hydraulic plant writes a full report", "[replay][thesis][slow]") {
   test::TempDir dir;
   const Run r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --out '" + (dir.path / "c1").string() + "'", dir.path);
   INFO(r.err);
@@ -74,7 +74,7 @@ TEST_CASE("replay: thesis Case 1 with the hydraulic plant writes a full report",
     CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
 }
 
-TEST_CASE("replay: the plant overrides reach the engine and the summary names them", "[replay]") {
+TEST_CASE("replay: the plant overrides reach the engine and the summary names them", "[replay][slow]") {
   test::TempDir dir;
   const auto out = [&](const char* n) { return " --no-figures --quiet --out '" + (dir.path / n).string() + "'"; };
   Run r = motioncue_cli("replay --scenario " + scenario("thesis_case1.toml") + " --integrator rk4 --load-model coupled" +
@@ -94,7 +94,7 @@ TEST_CASE("replay: the plant overrides reach the engine and the summary names th
   CHECK(!fs::exists(dir.path / "c" / "summary.json"));
 }
 
-TEST_CASE("replay: a report folder reused without figures keeps no figure of the earlier run", "[replay]") {
+TEST_CASE("replay: a report folder reused without figures keeps no figure of the earlier run", "[replay][slow]") {
   test::TempDir dir;
   const std::string out = " --out '" + (dir.path / "r").string() + "'";
   REQUIRE(motioncue_cli("replay --quiet --scenario " + scenario("thesis_case1.toml") + out, dir.path).status == 0);
@@ -126,7 +126,7 @@ TEST_CASE("replay: a report folder reused without figures keeps no figure of the
   CHECK(test::read_file(dir.path / "mine" / "perception.png") == "my picture");
 }
 
-TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay]") {
+TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv", "[replay][slow]") {
   test::TempDir dir;
   for (const char* o : {"a", "b"})
     REQUIRE(motioncue_cli("replay --no-figures --quiet --scenario " + scenario("thesis_case2.toml") + " --out '" +
@@ -138,7 +138,7 @@ TEST_CASE("replay: two runs of the same input give byte-identical timeseries.csv
   CHECK(a == test::read_file(dir.path / "b" / "timeseries.csv"));
 }
 
-TEST_CASE("replay: several drives run in parallel and equal the single runs", "[replay]") {
+TEST_CASE("replay: several drives run in parallel and equal the single runs", "[replay][slow]") {
   test::TempDir dir;
   REQUIRE(motioncue_cli("replay --no-figures --quiet --jobs 2 --plant off --scenario " + scenario("hard_brake.toml") +
                             " --scenario " + scenario("double_lane_change.toml") + " --out '" + (dir.path / "par").string() + "'",
@@ -204,7 +204,7 @@ TEST_CASE("replay: bad input gets one clear message, a non-zero exit and no resu
                  ".toml", {"accel_mps2", "earlier"});
 }
 
-TEST_CASE("replay: a failure halfway leaves the earlier result intact and no partial files", "[replay][badinput]") {
+TEST_CASE("replay: a failure halfway leaves the earlier result intact and no partial files", "[replay][badinput][slow]") {
   test::TempDir dir;
   const fs::path out = dir.path / "keep";
   REQUIRE(motioncue_cli("replay --no-figures --quiet --plant off --scenario " + scenario("hard_brake.toml") + " --out '" + out.string() + "'", dir.path).status == 0);
@@ -233,7 +233,7 @@ TEST_CASE("replay: a failure halfway leaves the earlier result intact and no par
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().rfind(".motioncue-partial", 0) != 0);
 }
 
-TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series and warned about", "[replay]") {
+TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series and warned about", "[replay][slow]") {
   // A 1 L/min pump cannot feed Case 1: every moving tick exceeds it.
   test::TempDir dir;
   std::string platform = test::read_file(test::config_dir() / "platforms" / "default.toml");
@@ -268,7 +268,7 @@ TEST_CASE("replay: ticks beyond the pump's rating are flagged in the time series
   for (double f : csv(dir.path / "s" / "timeseries.csv").numbers("engine_flags")) CHECK((long(f) & 1024) == 0);
 }
 
-TEST_CASE("replay: several --config compare configurations on the same drives, in parallel, a folder each", "[replay]") {
+TEST_CASE("replay: several --config compare configurations on the same drives, in parallel, a folder each", "[replay][slow]") {
   test::TempDir dir;
   const std::string cfg = (test::config_dir() / "motioncue.toml").string(),
                     agg = (test::config_dir() / "motioncue_aggressive.toml").string();
@@ -353,7 +353,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 std::string drive(const char* name) { return "'" + (test::config_dir() / "drives" / name).string() + "'"; }
 }  // namespace
 
-TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1, its spikes held", "[replay][imu]") {
+TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1, its spikes held", "[replay][imu][slow]") {
   test::TempDir dir;
   // Without the input conditioning (the state before it): the mid-drive start is a step of
   // about the legs' acceleration limit on tick 1, the spikes and the vibration reach the legs.
@@ -408,7 +408,7 @@ TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1,
   CHECK(after.err.find("looks like specific force") == std::string::npos);
 }
 
-TEST_CASE("replay: the IMU-like drive's clean version stays within 0.8 of the stroke", "[replay][imu]") {
+TEST_CASE("replay: the IMU-like drive's clean version stays within 0.8 of the stroke", "[replay][imu][slow]") {
   test::TempDir dir;
   const Run r = motioncue_cli("replay --no-figures --quiet --input " + drive("imu_city_clean.csv") + " --out '" +
                                   (dir.path / "c").string() + "'",

@@ -58,7 +58,7 @@ TEST_CASE("csv: a subnormal cell is a number; an overflowing one is refused, an 
                                         Catch::Contains("out of the range"));
 }
 
-TEST_CASE("csv: a header of a million columns is checked for duplicates in linear time", "[csv][hardening]") {
+TEST_CASE("csv: a header of a million columns is checked for duplicates in linear time", "[csv][hardening][slow]") {
   // Pairwise, this header took about 40 minutes (and fails by ctest's timeout); by a hash set,
   // well under a second. The duplicate is the last column, so every column is looked at.
   std::string h;

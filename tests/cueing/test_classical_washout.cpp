@@ -39,7 +39,7 @@ void check_close(std::complex<double> measured, std::complex<double> expected, d
 
 }  // namespace
 
-TEST_CASE("translational channels match their exact discrete response (0.1-15.85 rad/s)", "[washout][frequency]") {
+TEST_CASE("translational channels match their exact discrete response (0.1-15.85 rad/s)", "[washout][frequency][slow]") {
   const ClassicalWashout ref(default_washout(), kDt);
   for (int axis = 0; axis < 3; ++axis) {
     const double k = default_washout().translational[std::size_t(axis)].scaling.gain;
@@ -53,7 +53,7 @@ TEST_CASE("translational channels match their exact discrete response (0.1-15.85
   }
 }
 
-TEST_CASE("rotational channels match their exact discrete response", "[washout][frequency]") {
+TEST_CASE("rotational channels match their exact discrete response", "[washout][frequency][slow]") {
   const ClassicalWashout ref(default_washout(), kDt);
   for (int axis = 0; axis < 3; ++axis) {
     const double k = default_washout().rotational[std::size_t(axis)].scaling.gain;
@@ -67,7 +67,7 @@ TEST_CASE("rotational channels match their exact discrete response", "[washout][
   }
 }
 
-TEST_CASE("tilt coordination matches low-pass × smoothing / g with the thesis's signs", "[washout][frequency]") {
+TEST_CASE("tilt coordination matches low-pass × smoothing / g with the thesis's signs", "[washout][frequency][slow]") {
   const ClassicalWashout ref(default_washout(), kDt);
   const auto& p = default_washout();
   for (int axis = 0; axis < 2; ++axis) {  // x → pitch (−), y → roll (+)

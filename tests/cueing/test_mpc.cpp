@@ -88,7 +88,7 @@ TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("neutral_velocity") && Catch::Contains("missing"));
 }
 
-TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc]") {
+TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {
   // 8 m/s² forward and 6 m/s² sideways for 6 s: a classical washout at these gains would
   // run the legs into the guard. The plan stays inside its own stroke (0.72 of each side)
   // and rates, so the guard never acts.
@@ -123,7 +123,7 @@ TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, 
   CHECK(e.mpc()->stats().failed == 0);
 }
 
-TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command", "[mpc]") {
+TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command", "[mpc][slow]") {
   EngineConfig c = mpc_config();
   Engine e(c);
   CommandCheck chk = check_for(e);
@@ -167,7 +167,7 @@ TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command
   CHECK(e.output().legs_command.length.allFinite());
 }
 
-TEST_CASE("mpc: a worker thread gives the same commands, to the bit, as solving inline", "[mpc]") {
+TEST_CASE("mpc: a worker thread gives the same commands, to the bit, as solving inline", "[mpc][slow]") {
   // The daemon solves in a worker; replay and the OMCT solve inline. A plan requested at
   // tick k drives the ticks after k + delay either way, so while no solve is late the two
   // must agree exactly. (The loop here waits for the worker only to keep it from being late
@@ -201,7 +201,7 @@ TEST_CASE("mpc: a worker thread gives the same commands, to the bit, as solving 
   CHECK(threaded.mpc()->stats().solves == 400);
 }
 
-TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[mpc][guard]") {
+TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[mpc][guard][slow]") {
   EngineConfig c = mpc_config();
   Engine e(c);
   CommandCheck chk = check_for(e);
@@ -222,7 +222,7 @@ TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[
   CHECK(chk.violations == 0);
 }
 
-TEST_CASE("mpc: the unconstrained law is the linear system the OMCT measures (0.5 %, 0.5°)", "[mpc][omct]") {
+TEST_CASE("mpc: the unconstrained law is the linear system the OMCT measures (0.5 %, 0.5°)", "[mpc][omct][slow]") {
   // Where no constraint of the plan is active, the MPC is a linear time-invariant law; its
   // exact response (OmctLinearModel: the closed loop at the MPC step with the delay, the
   // fundamental of its 1 kHz output) must be what the OMCT measures. Heave (no tilt, far

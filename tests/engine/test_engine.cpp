@@ -105,7 +105,7 @@ TEST_CASE("engine: thesis Case 1 and Case 2 end to end with the hydraulic plant"
   }
 }
 
-TEST_CASE("engine: tracking on the thesis cases, PID alone and with feedforward", "[engine][thesis][servo]") {
+TEST_CASE("engine: tracking on the thesis cases, PID alone and with feedforward", "[engine][thesis][servo][slow]") {
   // Issue 4's figures, on the washout's real Case 1/2 trajectories: the thesis reached 2 mm
   // and 1.6 mm of leg-length error with PID alone; with feedforward the goal is 0.2 mm.
   for (int which : {1, 2}) {
@@ -128,7 +128,7 @@ TEST_CASE("engine: tracking on the thesis cases, PID alone and with feedforward"
   }
 }
 
-TEST_CASE("engine: violent random vehicle input never commands beyond the limits (plant off)", "[engine][guard]") {
+TEST_CASE("engine: violent random vehicle input never commands beyond the limits (plant off)", "[engine][guard][slow]") {
   EngineConfig c = shipped();
   c.plant_enabled = false;
   Engine e(c);
@@ -280,7 +280,7 @@ TEST_CASE("engine: a [twin] of factors 1 runs exactly as no [twin]", "[engine][c
 }
 
 TEST_CASE("engine: tracking on the thesis cases when the twin's actuators differ from the servo's model",
-          "[engine][thesis][servo]") {
+          "[engine][thesis][servo][slow]") {
   // The feedforward inverts the servo's model; here the simulated actuators have a 10 %
   // weaker valve, 30 % softer oil, 50 % more leakage, 20 % more moving mass and twice the
   // damping. The 0.2 mm goal on the washout's real Case 1/2, and the feedforward still worth

@@ -31,7 +31,7 @@ void check_command(const LegState& prev, const LegState& cmd, const Limits& l) {
 }
 }  // namespace
 
-TEST_CASE("guard: random, violent, discontinuous requests never leave the limits", "[guard]") {
+TEST_CASE("guard: random, violent, discontinuous requests never leave the limits", "[guard][slow]") {
   const auto& m = test::default_platform();
   const GuardParams gp;
   WorkspaceGuard guard(m.limits(), gp, kDt);

@@ -27,7 +27,7 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
 TEST_CASE("omct --short: both chains, ten tests, twelve frequencies, Bode plots, the cueing chain on its linear model",
-          "[omct][cli]") {
+          "[omct][cli][slow]") {
   test::TempDir dir;
   const Run r = motioncue_cli("omct --short --config " + q(test::config_dir() / "motioncue.toml") + " --out " +
                                   q(dir.path / "omct"),
@@ -108,7 +108,7 @@ TEST_CASE("omct: a bad option or test name is refused, naming it, and writes not
   CHECK(!fs::exists(dir.path / "c" / "omct.csv"));
 }
 
-TEST_CASE("omct: a 50 ms input delay lags every point by ω·τ (one test, cueing chain)", "[omct][cli][delay]") {
+TEST_CASE("omct: a 50 ms input delay lags every point by ω·τ (one test, cueing chain)", "[omct][cli][delay][slow]") {
   test::TempDir dir;
   for (const char* d : {"0", "50"})
     REQUIRE(motioncue_cli(std::string("omct --short --plant off --no-figures --quiet --tests surge --input-delay-ms ") + d +
@@ -126,7 +126,7 @@ TEST_CASE("omct: a 50 ms input delay lags every point by ω·τ (one test, cuein
   }
 }
 
-TEST_CASE("replay: summary.json scores the perception error per axis and the peak stroke use per leg", "[perception][cli]") {
+TEST_CASE("replay: summary.json scores the perception error per axis and the peak stroke use per leg", "[perception][cli][slow]") {
   test::TempDir dir;
   const Run r = motioncue_cli("replay --quiet --scenario " + q(test::config_dir() / "scenarios" / "thesis_case1.toml") +
                                   " --out " + q(dir.path / "c1"),

@@ -83,19 +83,19 @@ TEST_CASE("OMCT: the twelve frequencies and the amplitude schedules", "[omct]") 
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("--cycles"));
 }
 
-TEST_CASE("OMCT: default tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: default tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct][slow]") {
   check_against_linear_filters("motioncue.toml", OmctOptions::short_run());
 }
 
-TEST_CASE("OMCT: conservative tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: conservative tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct][slow]") {
   check_against_linear_filters("motioncue_conservative.toml", OmctOptions::short_run());
 }
 
-TEST_CASE("OMCT: aggressive tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct]") {
+TEST_CASE("OMCT: aggressive tuning, cueing chain within 0.5 % and 0.2° of its exact discrete linear response", "[omct][slow]") {
   check_against_linear_filters("motioncue_aggressive.toml", OmctOptions::short_run());
 }
 
-TEST_CASE("OMCT: Reid & Nahon's translational frame, cueing chain within 0.5 % and 0.2° of its linear response", "[omct]") {
+TEST_CASE("OMCT: Reid & Nahon's translational frame, cueing chain within 0.5 % and 0.2° of its linear response", "[omct][slow]") {
   // The translational channel then also high-passes gravity's share of the simulator's tilt:
   // a model without that term is 65 % and 92° off in surge at low frequencies.
   EngineConfig c = engine_config("motioncue.toml", false);
@@ -122,7 +122,7 @@ TEST_CASE("OMCT: Reid & Nahon's translational frame, cueing chain within 0.5 % a
   CHECK(largest > 0.2);
 }
 
-TEST_CASE("OMCT: pure rotation without gravity's tilt matches its own linear response", "[omct]") {
+TEST_CASE("OMCT: pure rotation without gravity's tilt matches its own linear response", "[omct][slow]") {
   // Without the gravity component the pitch → surge false cue is the simulator's own
   // tilt, −g·θ_sim, alone.
   const EngineConfig c = engine_config("motioncue.toml", false);
@@ -148,7 +148,7 @@ TEST_CASE("OMCT: pure rotation without gravity's tilt matches its own linear res
     }
 }
 
-TEST_CASE("OMCT: an input delay of 40 ms shows up as a phase lag of ω·τ, the gain unchanged", "[omct][delay]") {
+TEST_CASE("OMCT: an input delay of 40 ms shows up as a phase lag of ω·τ, the gain unchanged", "[omct][delay][slow]") {
   const EngineConfig c = engine_config("motioncue.toml", false);
   OmctOptions plain = OmctOptions::short_run(), delayed = plain;
   delayed.input_delay = 0.040;
@@ -179,7 +179,7 @@ TEST_CASE("OMCT: a large input touches the tilt rate limit, is reported, and is 
   CHECK(deviation(p.cueing, omct_linear_response(washout, big, 3.0, opt)).gain > 0.05);
 }
 
-TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.1 % and 0.1°", "[omct][whole]") {
+TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.1 % and 0.1°", "[omct][whole][slow]") {
   // The shipped plant (reference load model): the actual pose is the forward kinematics of
   // the plant's leg lengths. The servo's reference is the command at the start of each
   // period; when it was the command at its end, the attitude led by one tick (0.91° at
@@ -199,7 +199,7 @@ TEST_CASE("OMCT: the whole chain's attitude follows the cueing chain within 0.1 
     }
 }
 
-TEST_CASE("OMCT: with either load model the whole chain's specific force follows the cueing chain", "[omct][whole]") {
+TEST_CASE("OMCT: with either load model the whole chain's specific force follows the cueing chain", "[omct][whole][slow]") {
   // Specific force needs the actual acceleration, the plant's mean over each tick (its leg
   // velocities' change) through J⁻¹: within 2 % and 1° up to 15.85 rad/s, with the reference
   // load model (the thesis's) and with the platform's inertia coupled into the actuators.
@@ -233,7 +233,7 @@ TEST_CASE("OMCT: phases are unwrapped next to the model's", "[omct]") {
 }
 
 TEST_CASE("OMCT: the default input conditioning costs at most 5° of phase at 3.98 rad/s on every direct test",
-          "[omct][input_conditioning]") {
+          "[omct][input_conditioning][slow]") {
   const EngineConfig on = engine_config("motioncue.toml", false);
   EngineConfig off = on;
   off.input.fade_in = 0.0;

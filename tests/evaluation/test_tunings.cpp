@@ -52,7 +52,7 @@ TEST_CASE("tunings: the shipped engine configurations load and name their tuning
 }
 
 TEST_CASE("tunings: conservative uses clearly less workspace, aggressive scores a clearly lower perception error inside "
-          "the stroke", "[tunings]") {
+          "the stroke", "[tunings][slow]") {
   const auto def = run_all("motioncue.toml");
   const auto con = run_all("motioncue_conservative.toml");
   const auto agg = run_all("motioncue_aggressive.toml");

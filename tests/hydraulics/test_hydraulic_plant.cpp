@@ -197,7 +197,7 @@ TEST_CASE("under a constant load the load pressure settles at F/A", "[hydraulics
 }
 
 TEST_CASE("CVODE at the default tolerances against a 1000x tighter reference (Case-1-like run)",
-          "[hydraulics][plant][accuracy]") {
+          "[hydraulics][plant][accuracy][slow]") {
   const PlantSettings s = test::default_plant_settings();
   for (const ServoParams& sp : {pid_only(), test::default_servo_params()}) {
     const auto a = run(s, sp), ref = run(tight(s), sp);
@@ -247,7 +247,7 @@ TEST_CASE("the three linear solvers give the same solution", "[hydraulics][plant
 }
 
 TEST_CASE("fixed-step integrators against CVODE at tight tolerance (Case-1-like run)",
-          "[hydraulics][plant][accuracy]") {
+          "[hydraulics][plant][accuracy][slow]") {
   const PlantSettings cv = tight(test::default_plant_settings(), 1e-2);
   for (const ServoParams& sp : {pid_only(), test::default_servo_params()}) {
     const auto ref = run(cv, sp);
@@ -268,7 +268,7 @@ TEST_CASE("fixed-step integrators against CVODE at tight tolerance (Case-1-like 
 }
 
 TEST_CASE("the orifice regularisation changes the answer by less than the solver tolerance",
-          "[hydraulics][plant][accuracy]") {
+          "[hydraulics][plant][accuracy][slow]") {
   // Both runs at the reference tolerance, so that only the model differs.
   PlantSettings s = tight(test::default_plant_settings());
   const auto a = run(s, pid_only());

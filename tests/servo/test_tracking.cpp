@@ -59,7 +59,7 @@ TEST_CASE("the synthetic cases look like the thesis's", "[servo][tracking]") {
 }
 
 TEST_CASE("tracking on the Case-1-like and Case-2-like runs, PID alone and with feedforward",
-          "[servo][tracking]") {
+          "[servo][tracking][slow]") {
   const double thesis[3] = {0.0, 2e-3, 1.6e-3};
   for (LoadModel lm : {LoadModel::Reference, LoadModel::Coupled}) {
     for (int which : {1, 2}) {

@@ -70,8 +70,11 @@ class Daemon {
   /// on it (subscribe before run(); the receive thread dispatches).
   lcm_t* lcm() const noexcept;
 
- private:
+  /// The implementation (src/daemon/daemon_impl.hpp, not installed): only named here, for
+  /// the library's own files and the fuzz harness of the receive path (tests/fuzz).
   struct Impl;
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 

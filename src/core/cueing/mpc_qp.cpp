@@ -328,7 +328,11 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
   Eigen::Matrix<double, kNu, 1> jn;
   for (int i = 0; i < kNu; ++i) jn[i] = r.jerk_next[i];
   x0_.noalias() = AdD_ * x + BdD_ * jn;
-  Eigen::Matrix<double, kNv, 1> xv, u0;
+  // u0: the vehicle's six inputs (GavD_ is kNv x 6). It was a kNv-vector with nine elements
+  // unset: an invalid product that Eigen's assertion caught in the sanitizer build (Release,
+  // without assertions, read the first six, so its results are unchanged).
+  Eigen::Matrix<double, kNv, 1> xv;
+  Eigen::Matrix<double, 6, 1> u0;
   for (int i = 0; i < kNv; ++i) xv[i] = r.veh_vest[i];
   for (int i = 0; i < 6; ++i) u0[i] = r.veh_input[i];
   xv_.noalias() = PhivD_ * xv + GavD_ * u0;
