@@ -94,14 +94,14 @@ if(MOTIONCUE_BUILD_TESTS)
     # and the log replayed by `motioncue replay --lcm-log`.
     add_test(NAME daemon_udp_python_client_sigterm_and_log_replay
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/udp_integration.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 180 LABELS daemon)
+    set_tests_properties(daemon_udp_python_client_sigterm_and_log_replay PROPERTIES TIMEOUT 180 LABELS daemon COST 100)
     # Issue 13's fault injection against the real daemon over UDP on lo: bad seqs, restarts,
     # takeover attempts, oversized fragments, refused and forged senders, spoofed sources
     # with and without HMAC, SIGHUP/SIGQUIT, SIGKILL and restart with a base simulator, a
     # 50 kHz flood, motioncuectl and the audit log. Prints the measured figures.
     add_test(NAME daemon_fault_injection
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/fault_injection.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon)
+    set_tests_properties(daemon_fault_injection PROPERTIES TIMEOUT 900 LABELS daemon COST 300)
     if(MOTIONCUE_LCM_JAVA)
       # The Python (motioncue.lcmtypes) and Java bindings; lcm-spy's decoder on a log, and the
       # lcm-spy command of docs/lcm.md started headlessly.
@@ -219,7 +219,7 @@ if(MOTIONCUE_BUILD_TESTS)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DWITH_DAEMON=${MOTIONCUE_BUILD_DAEMON}
                    -DCXX=${CMAKE_CXX_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-  set_tests_properties(install_and_find_package PROPERTIES LABELS install TIMEOUT 600)
+  set_tests_properties(install_and_find_package PROPERTIES LABELS install TIMEOUT 600 COST 500)
   # A second, shared-library build of the libraries alone (no apps, tests, benchmarks or Java),
   # installed and consumed the same way (SOVERSION checked).
   add_test(NAME install_shared_libraries
@@ -227,7 +227,9 @@ if(MOTIONCUE_BUILD_TESTS)
                    -DWITH_DAEMON=${MOTIONCUE_BUILD_DAEMON} -Dproxsuite_DIR=${proxsuite_DIR}
                    -DDAQP_DIR=${MOTIONCUE_DAQP_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_shared_test.cmake)
-  set_tests_properties(install_shared_libraries PROPERTIES LABELS install TIMEOUT 1200)
+  # COST: ctest -j starts the longest tests first (a fresh clone has no timing data), so they
+  # overlap the many short ones instead of running alone at the end.
+  set_tests_properties(install_shared_libraries PROPERTIES LABELS install TIMEOUT 1200 COST 1000)
 endif()
 
 if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
