@@ -80,6 +80,22 @@ std::vector<std::string> split(std::string_view line, const std::string& source,
   return out;
 }
 
+// A header's column by name (-1 if absent), and the same as an error listing the header:
+// shared by the streaming reader and the table.
+int column_index(const std::vector<std::string>& header, std::string_view name) noexcept {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return int(i);
+  return -1;
+}
+
+int require_column(const std::vector<std::string>& header, const std::string& source, std::string_view name) {
+  const int c = column_index(header, name);
+  if (c >= 0) return c;
+  std::string have;
+  for (const auto& h : header) have += (have.empty() ? "" : ", ") + h;
+  throw ConfigError(source, 1, std::string(name), "missing column; the header has: " + have);
+}
+
 }  // namespace
 
 std::vector<std::string> split_csv_line(const std::string& line, const std::string& source, int lineno) {
@@ -110,17 +126,11 @@ CsvRowReader::CsvRowReader(std::istream& in, std::string source) : in_(in), sour
 }
 
 int CsvRowReader::find(std::string_view name) const noexcept {
-  for (std::size_t i = 0; i < header_.size(); ++i)
-    if (header_[i] == name) return int(i);
-  return -1;
+  return column_index(header_, name);
 }
 
 int CsvRowReader::require(std::string_view name) const {
-  const int c = find(name);
-  if (c >= 0) return c;
-  std::string have;
-  for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
-  throw ConfigError(source_, 1, std::string(name), "missing column; the header has: " + have);
+  return require_column(header_, source_, name);
 }
 
 bool CsvRowReader::next_row(std::vector<std::string>& cells) {
@@ -157,17 +167,11 @@ CsvTable CsvTable::read(std::istream& in, std::string source) {
 }
 
 int CsvTable::find(std::string_view name) const noexcept {
-  for (std::size_t i = 0; i < header_.size(); ++i)
-    if (header_[i] == name) return int(i);
-  return -1;
+  return column_index(header_, name);
 }
 
 int CsvTable::require(std::string_view name) const {
-  const int c = find(name);
-  if (c >= 0) return c;
-  std::string have;
-  for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
-  throw ConfigError(source_, 1, std::string(name), "missing column; the header has: " + have);
+  return require_column(header_, source_, name);
 }
 
 std::string_view CsvTable::cell(std::size_t row, int column) const {

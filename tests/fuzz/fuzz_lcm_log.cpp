@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "motioncue/daemon/daemon_config.hpp"
@@ -35,10 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // The streaming reader, on a file (one per process, rewritten per input).
   static const std::string path = [] {
-    char name[] = "/tmp/motioncue_fuzz_lcm_log_XXXXXX";
-    const int fd = ::mkstemp(name);
+    std::string name = (std::filesystem::temp_directory_path() / "motioncue_fuzz_lcm_log_XXXXXX").string();
+    const int fd = ::mkstemp(name.data());
     if (fd >= 0) ::close(fd);
-    return std::string(name);
+    return name;
   }();
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     const bool written = std::fwrite(data, 1, size, f) == size;
