@@ -28,6 +28,7 @@ set(MOTIONCUE_GIT_REVISION "${_git_describe}" PARENT_SCOPE)
 add_library(motioncue_core
   core/version.cpp
   core/cueing/classical_washout.cpp
+  core/cueing/lti_filter.cpp
   core/cueing/mpc_cueing.cpp
   core/cueing/mpc_qp.cpp
   core/vehicle/half_car.cpp

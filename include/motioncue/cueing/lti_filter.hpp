@@ -9,14 +9,53 @@
 /// interpolated input), so position, velocity and acceleration of a channel are exact
 /// derivatives of one another.
 /// Construction (configuration time) allocates; step() does not and never throws.
+///
+/// The dense linear algebra of construction, reset and the frequency responses (a matrix
+/// exponential and LU factorisations) is compiled once, in the core library
+/// (src/core/cueing/lti_filter.cpp), for state dimensions 1 to kMaxLtiOrder: instantiated
+/// in every file that includes this header it cost each of them 10-20 s of compilation.
 
 #include <complex>
 
 #include <Eigen/Core>
-#include <Eigen/LU>
-#include <unsupported/Eigen/MatrixFunctions>
 
 namespace motioncue {
+
+/// The largest state dimension N the library instantiates DiscreteLti's algebra for.
+inline constexpr int kMaxLtiOrder = 6;
+
+namespace detail {
+/// First-order-hold discretisation: Φ = e^{AT}, Γ_a, Γ_b from one exponential of the
+/// augmented (N + 2)-square matrix.
+template <int N>
+void lti_discretize_foh(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, 1>& B, double dt,
+                        Eigen::Matrix<double, N, N>& Phi, Eigen::Matrix<double, N, 1>& Ga,
+                        Eigen::Matrix<double, N, 1>& Gb);
+/// Steady state x = −A⁻¹ B u, or zero if A is singular. Fixed size: allocates nothing.
+template <int N>
+Eigen::Matrix<double, N, 1> lti_steady_state(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, 1>& B,
+                                             double u) noexcept;
+/// (sI − A)⁻¹ rhs, by partial-pivoting LU.
+template <int N>
+Eigen::Matrix<std::complex<double>, N, 1> lti_shifted_solve(const Eigen::Matrix<double, N, N>& A, std::complex<double> s,
+                                                            const Eigen::Matrix<std::complex<double>, N, 1>& rhs);
+
+#define MOTIONCUE_LTI_EXTERN(N)                                                                                      \
+  extern template void lti_discretize_foh<N>(const Eigen::Matrix<double, N, N>&, const Eigen::Matrix<double, N, 1>&, \
+                                             double, Eigen::Matrix<double, N, N>&, Eigen::Matrix<double, N, 1>&,     \
+                                             Eigen::Matrix<double, N, 1>&);                                          \
+  extern template Eigen::Matrix<double, N, 1> lti_steady_state<N>(const Eigen::Matrix<double, N, N>&,                \
+                                                                  const Eigen::Matrix<double, N, 1>&, double) noexcept; \
+  extern template Eigen::Matrix<std::complex<double>, N, 1> lti_shifted_solve<N>(                                    \
+      const Eigen::Matrix<double, N, N>&, std::complex<double>, const Eigen::Matrix<std::complex<double>, N, 1>&);
+MOTIONCUE_LTI_EXTERN(1)
+MOTIONCUE_LTI_EXTERN(2)
+MOTIONCUE_LTI_EXTERN(3)
+MOTIONCUE_LTI_EXTERN(4)
+MOTIONCUE_LTI_EXTERN(5)
+MOTIONCUE_LTI_EXTERN(6)
+#undef MOTIONCUE_LTI_EXTERN
+}  // namespace detail
 
 /// Continuous-time single-input state space with M outputs y = C x + D u + E du/dt.
 template <int N, int M>
@@ -29,10 +68,9 @@ struct ContinuousLti {
 
   /// H_m(jω) = C_m (jωI − A)⁻¹ B + D_m + jω E_m.
   std::complex<double> response(int m, double omega) const {
-    using Mc = Eigen::Matrix<std::complex<double>, N, N>;
     const std::complex<double> jw(0.0, omega);
-    Mc S = jw * Mc::Identity() - A.template cast<std::complex<double>>();
-    const Eigen::Matrix<std::complex<double>, N, 1> x = S.partialPivLu().solve(B.template cast<std::complex<double>>());
+    const Eigen::Matrix<std::complex<double>, N, 1> x =
+        detail::lti_shifted_solve<N>(A, jw, B.template cast<std::complex<double>>());
     return (C.row(m).template cast<std::complex<double>>() * x)(0) + D(m) + jw * E(m);
   }
 };
@@ -76,28 +114,22 @@ inline ContinuousLti<2, 3> lowpass2(double omega, double zeta) {
 
 template <int N, int M>
 class DiscreteLti {
+  static_assert(N >= 1 && N <= kMaxLtiOrder,
+                "DiscreteLti: the library instantiates state dimensions 1 to kMaxLtiOrder (lti_filter.cpp)");
+
  public:
   using Output = Eigen::Matrix<double, M, 1>;
 
   DiscreteLti() = default;
   /// Discretises `c` for sample period dt (s) with a first-order hold.
   DiscreteLti(const ContinuousLti<N, M>& c, double dt) : c_(c), dt_(dt) {
-    constexpr int K = N + 2;
-    Eigen::Matrix<double, K, K> G = Eigen::Matrix<double, K, K>::Zero();
-    G.template topLeftCorner<N, N>() = c.A * dt;
-    G.template block<N, 1>(0, N) = c.B * dt;
-    G(N, N + 1) = 1.0;
-    const Eigen::Matrix<double, K, K> X = G.exp();
-    Phi_ = X.template topLeftCorner<N, N>();
-    Ga_ = X.template block<N, 1>(0, N);
-    Gb_ = X.template block<N, 1>(0, N + 1);
+    detail::lti_discretize_foh<N>(c.A, c.B, dt, Phi_, Ga_, Gb_);
     reset(0.0);
   }
 
   /// Steady state for a constant input u (zero state if A is singular).
   void reset(double u) noexcept {
-    const Eigen::FullPivLU<Eigen::Matrix<double, N, N>> lu(c_.A);
-    x_ = lu.isInvertible() ? Eigen::Matrix<double, N, 1>(-(lu.solve(c_.B * u))) : Eigen::Matrix<double, N, 1>::Zero();
+    x_ = detail::lti_steady_state<N>(c_.A, c_.B, u);
     u_ = u;
     y_ = c_.C * x_ + c_.D * u;
   }
@@ -118,12 +150,10 @@ class DiscreteLti {
   /// Exact frequency response of the discrete filter at ω (rad/s), output m:
   /// C (zI − Φ)⁻¹ [(Γ_a − Γ_b) + Γ_b z] + D + E (1 − z⁻¹)/T with z = e^{jωT}.
   std::complex<double> response(int m, double omega) const {
-    using Mc = Eigen::Matrix<std::complex<double>, N, N>;
     using Vc = Eigen::Matrix<std::complex<double>, N, 1>;
     const std::complex<double> z = std::exp(std::complex<double>(0.0, omega * dt_));
-    const Mc S = z * Mc::Identity() - Phi_.template cast<std::complex<double>>();
     const Vc rhs = (Ga_ - Gb_).template cast<std::complex<double>>() + z * Gb_.template cast<std::complex<double>>();
-    const Vc x = S.partialPivLu().solve(rhs);
+    const Vc x = detail::lti_shifted_solve<N>(Phi_, z, rhs);
     return (c_.C.row(m).template cast<std::complex<double>>() * x)(0) + c_.D(m) +
            c_.E(m) * (1.0 - 1.0 / z) / dt_;
   }

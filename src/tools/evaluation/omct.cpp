@@ -459,7 +459,9 @@ struct OmctLinearModel::Mpc {
 };
 
 OmctLinearModel::OmctLinearModel(const EngineParams& config) : dt_(config.dt) {
-  const EngineConfig c = omct_engine_config(EngineConfig{config});
+  EngineConfig from_params;
+  static_cast<EngineParams&>(from_params) = config;  // no files: built in code
+  const EngineConfig c = omct_engine_config(from_params);
   if (c.cueing == CueingAlgorithm::Mpc) {
     const MpcCueing mpc(c.mpc, c.washout, c.platform, c.guard, c.dt, c.cueing_delay_ticks);
     mpc_ = std::make_unique<Mpc>(mpc, c.washout.gravity);
