@@ -9,6 +9,14 @@ option(MOTIONCUE_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${PROJECT_IS_TOP
 option(MOTIONCUE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(MOTIONCUE_BUILD_DAEMON "Build motioncued and the LCM messages (needs LCM)" ON)
 option(MOTIONCUE_LCM_JAVA "Build the Java LCM types (motioncue_lcmtypes.jar, for lcm-spy; needs a JDK and liblcm-java)" ON)
+# Unity build: each target's files compiled in batches, so that the Eigen, Catch2 and proxsuite
+# templates they share are parsed and instantiated once per batch instead of once per file:
+# about 40 % less CPU time for the shared-library build (docs/testing.md has the figures).
+option(MOTIONCUE_UNITY_BUILD "Compile each target's sources in batches (CMake's unity build)" ON)
+if(MOTIONCUE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 6)
+endif()
 option(BUILD_SHARED_LIBS "Build the motioncue libraries shared (SOVERSION major.minor) instead of static" OFF)
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)

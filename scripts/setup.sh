@@ -6,11 +6,12 @@
 #   scripts/setup.sh            install what is missing, configure, build
 #   MOTIONCUE_BUILD_DIR=dir     build somewhere else (default: build)
 #   MOTIONCUE_SKIP_APT=1        do not touch the system packages
-#   MOTIONCUE_SANITIZERS=1      also build the sanitizer tree (build/sanitize: Clang, ASan+UBSan,
-#                               the fuzz harnesses); ctest then runs its unit tests and each
-#                               harness for a bounded time. Opt-in for now: it has not yet been
-#                               built and run to the end once (docs/testing.md); it joins the
-#                               README's test command once it has.
+#   MOTIONCUE_SANITIZERS=1      also build the sanitizer tree's CI part (build/sanitize: Clang,
+#                               ASan+UBSan: the core and configuration unit tests and the fuzz
+#                               harnesses); ctest then runs those tests and each harness for a
+#                               bounded time. The README's test command (CI) sets it.
+#   MOTIONCUE_SANITIZERS=all    the whole sanitizer tree (every test binary; ctest runs that
+#                               tree's whole ctest but the labels docs/testing.md names)
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -184,7 +185,8 @@ say "configuring $build_dir"
 pybind11_dir=$("$venv/bin/python" -m pybind11 --cmakedir)
 cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -Dproxsuite_DIR="$proxsuite_dir" \
   -Dpybind11_DIR="$pybind11_dir" -DPython_EXECUTABLE="$venv/bin/python" \
-  -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" -DMOTIONCUE_SANITIZER_BUILD_DIR="$san_dir" >/dev/null
+  -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" -DMOTIONCUE_SANITIZER_BUILD_DIR="$san_dir" \
+  -DMOTIONCUE_SANITIZER_TREE_ALL="$([[ "${MOTIONCUE_SANITIZERS:-0}" == all ]] && echo ON || echo OFF)" >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
 say "building with $jobs jobs"
 cmake --build "$build_dir" --parallel "$jobs"
@@ -204,7 +206,11 @@ if [[ -n "$san_dir" ]]; then
     -DMOTIONCUE_SANITIZE=address,undefined -DMOTIONCUE_FUZZ=ON -DMOTIONCUE_BUILD_BENCHMARKS=OFF \
     -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_LCM_JAVA=OFF \
     -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
-  say "building $san_dir with $jobs jobs"
-  cmake --build "$san_dir" --parallel "$jobs"
+  # MOTIONCUE_SANITIZERS=1 (the README's test command, CI): the core and configuration unit
+  # tests and the harnesses, what fits CI's time; =all: every target of the tree.
+  san_targets=(--target motioncue_tests motioncue_fuzz_all)
+  [[ "${MOTIONCUE_SANITIZERS}" == all ]] && san_targets=()
+  say "building $san_dir with $jobs jobs (${san_targets[*]:-every target})"
+  cmake --build "$san_dir" --parallel "$jobs" "${san_targets[@]}"
   say "built: $san_dir/bin (sanitized tests, fuzz_* harnesses)"
 fi

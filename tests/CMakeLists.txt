@@ -245,10 +245,19 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
   # The unit tests built with ASan+UBSan (Clang, -O1) in the sanitizer tree: every Catch2 test
   # of that tree but those that are not unit tests (labels: the UDP and fault-injection runs,
   # the baseline, install, benchmarks; and the allocation tests, not built there).
-  add_test(NAME sanitizers_asan_ubsan_unit_tests
-           COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${MOTIONCUE_SANITIZER_BUILD_DIR} --output-on-failure -j2
-                   -LE "^(daemon|regression|install|benchmark|python)$")
-  set_tests_properties(sanitizers_asan_ubsan_unit_tests PROPERTIES TIMEOUT 1500 LABELS sanitizers)
+  # With MOTIONCUE_SANITIZER_TREE_ALL (MOTIONCUE_SANITIZERS=all) the tree has every test binary
+  # and its whole ctest runs; without (MOTIONCUE_SANITIZERS=1, CI) it has the core and
+  # configuration binary and the harnesses, and that binary runs, its [slow] tests excluded.
+  option(MOTIONCUE_SANITIZER_TREE_ALL "The sanitizer tree has every test binary (not only motioncue_tests)" OFF)
+  if(MOTIONCUE_SANITIZER_TREE_ALL)
+    add_test(NAME sanitizers_asan_ubsan_unit_tests
+             COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${MOTIONCUE_SANITIZER_BUILD_DIR} --output-on-failure -j2
+                     -LE "^(daemon|regression|install|benchmark|python)$")
+  else()
+    add_test(NAME sanitizers_asan_ubsan_unit_tests
+             COMMAND ${MOTIONCUE_SANITIZER_BUILD_DIR}/bin/motioncue_tests "~[slow]" --reporter compact)
+  endif()
+  set_tests_properties(sanitizers_asan_ubsan_unit_tests PROPERTIES TIMEOUT 1500 LABELS sanitizers COST 300)
   # Every fuzz harness for a bounded time on its seeds (a crash, a sanitizer finding, a leak or
   # a non-ConfigError exception fails the test; the input is kept under
   # <sanitizer tree>/fuzz/artifacts). MOTIONCUE_FUZZ_SECONDS: the time of each.
@@ -257,7 +266,7 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
   foreach(h ${MOTIONCUE_FUZZ_NAMES})
     add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${MOTIONCUE_SANITIZER_BUILD_DIR} ${h}
                                     ${MOTIONCUE_FUZZ_SECONDS})
-    set_tests_properties(fuzz_${h} PROPERTIES TIMEOUT 600 LABELS fuzz)
+    set_tests_properties(fuzz_${h} PROPERTIES TIMEOUT 600 LABELS fuzz COST 200)
   endforeach()
 endif()
 

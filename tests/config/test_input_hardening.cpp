@@ -19,7 +19,7 @@ using namespace motioncue;
 namespace fs = std::filesystem;
 
 namespace {
-CsvTable parse(const std::string& s) {
+CsvTable read_csv_text(const std::string& s) {
   std::istringstream in(s);
   return CsvTable::read(in, "test.csv");
 }
@@ -48,7 +48,7 @@ ConfigError csv_error(const std::string& text, double dt, const DriveLimits& lim
 }  // namespace
 
 TEST_CASE("csv: a subnormal cell is a number; an overflowing one is refused, an underflowing one is 0", "[csv][hardening]") {
-  const auto t = parse("a\n1e-310\n-4.9e-324\n1e-400\n2.2250738585072014e-308\n1e400\n");
+  const auto t = read_csv_text("a\n1e-310\n-4.9e-324\n1e-400\n2.2250738585072014e-308\n1e400\n");
   CHECK(t.number(0, 0) == 1e-310);  // strtod's ERANGE on a subnormal was "not a number"
   CHECK(std::fpclassify(t.number(0, 0)) == FP_SUBNORMAL);
   CHECK(t.number(1, 0) == -4.9e-324);
@@ -66,9 +66,9 @@ TEST_CASE("csv: a header of a million columns is checked for duplicates in linea
   h.reserve(std::size_t(n) * 8);
   for (int i = 0; i < n; ++i) h += "c" + std::to_string(i) + ",";
   h += "c17\n";
-  CHECK_THROWS_WITH(parse(h), Catch::Contains("test.csv:1") && Catch::Contains("c17") && Catch::Contains("twice"));
+  CHECK_THROWS_WITH(read_csv_text(h), Catch::Contains("test.csv:1") && Catch::Contains("c17") && Catch::Contains("twice"));
   h.replace(h.size() - 4, 3, "new");
-  CHECK(parse(h).header().size() == std::size_t(n) + 1);
+  CHECK(read_csv_text(h).header().size() == std::size_t(n) + 1);
 }
 
 TEST_CASE("drive limits: span, ticks and time resolution", "[config][hardening]") {

@@ -15,7 +15,7 @@ using namespace motioncue;
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kG = 9.81;
+constexpr double kGravity = 9.81;
 
 std::string num(double v) {
   char b[40];
@@ -40,9 +40,9 @@ void write_both(const fs::path& acc, const fs::path& sf, double t_end, double st
   std::string f = "time_s,fx_mps2,fy_mps2,fz_mps2,wx_radps,wy_radps,wz_radps,roll_rad,pitch_rad\n";
   for (double t = 0.0; t <= t_end + 1e-9; t += step) {
     const Sample s = at(t);
-    const double fx = s.ax - kG * std::sin(s.pitch);
-    const double fy = s.ay + kG * std::sin(s.roll) * std::cos(s.pitch);
-    const double fz = s.az + kG * std::cos(s.roll) * std::cos(s.pitch);
+    const double fx = s.ax - kGravity * std::sin(s.pitch);
+    const double fy = s.ay + kGravity * std::sin(s.roll) * std::cos(s.pitch);
+    const double fz = s.az + kGravity * std::cos(s.roll) * std::cos(s.pitch);
     const std::string tail = "," + num(s.wx) + "," + num(s.wy) + "," + num(s.wz) + "," + num(s.roll) + "," + num(s.pitch) + "\n";
     a += num(t) + "," + num(s.ax) + "," + num(s.ay) + "," + num(s.az) + tail;
     f += num(t) + "," + num(fx) + "," + num(fy) + "," + num(fz) + tail;
@@ -53,7 +53,7 @@ void write_both(const fs::path& acc, const fs::path& sf, double t_end, double st
 
 std::string error_of(const fs::path& file, double max_gap = 0.25) {
   try {
-    load_vehicle_csv(file, 1e-3, VehicleCsvOptions{kG, max_gap, {}});
+    load_vehicle_csv(file, 1e-3, VehicleCsvOptions{kGravity, max_gap, {}});
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -65,8 +65,8 @@ TEST_CASE("vehicle CSV: a drive given as specific force and as acceleration give
           "[config][vehicle_csv]") {
   test::TempDir dir;
   write_both(dir.path / "acc.csv", dir.path / "sf.csv", 20.0, 0.01);
-  const auto A = load_vehicle_csv(dir.path / "acc.csv", 1e-3, VehicleCsvOptions{kG, 0.25, {}});
-  const auto F = load_vehicle_csv(dir.path / "sf.csv", 1e-3, VehicleCsvOptions{kG, 0.25, {}});
+  const auto A = load_vehicle_csv(dir.path / "acc.csv", 1e-3, VehicleCsvOptions{kGravity, 0.25, {}});
+  const auto F = load_vehicle_csv(dir.path / "sf.csv", 1e-3, VehicleCsvOptions{kGravity, 0.25, {}});
   REQUIRE(A.size() == F.size());
   REQUIRE(A.size() == 20000);
   double worst_a = 0.0;
@@ -115,7 +115,7 @@ TEST_CASE("vehicle CSV: irregular time stamps interpolate; duplicates, steps bac
     t += (i % 7 == 3) ? 0.1 : 0.008 + 0.001 * (i % 5);
   }
   test::write_file(p, ok);
-  const auto s = load_vehicle_csv(p, 1e-3, VehicleCsvOptions{kG, 0.25, {}});
+  const auto s = load_vehicle_csv(p, 1e-3, VehicleCsvOptions{kGravity, 0.25, {}});
   REQUIRE(!s.empty());
   for (const VehicleState& v : s) REQUIRE(v.a_IVo_V.x() == Approx(v.time).margin(1e-12));
   // Line 4 (the third data row) repeats line 3's time.
@@ -136,16 +136,16 @@ TEST_CASE("vehicle CSV: an IMU's specific force given as acceleration gets a war
   std::string a = "time_s,ax_mps2,ay_mps2,az_mps2,wx_radps,wy_radps,wz_radps\n", b = a;
   for (int i = 0; i <= 500; ++i) {
     const double t = i * 0.01, vib = 0.5 * std::sin(2 * M_PI * 13.0 * t);
-    a += num(t) + ",0.3," + num(0.1 * std::sin(t)) + "," + num(kG + vib) + ",0,0,0.01\n";
+    a += num(t) + ",0.3," + num(0.1 * std::sin(t)) + "," + num(kGravity + vib) + ",0,0,0.01\n";
     b += num(t) + ",0.3," + num(0.1 * std::sin(t)) + "," + num(vib) + ",0,0,0.01\n";
   }
   test::write_file(imu, a);
   test::write_file(car, b);
   std::vector<std::string> w;
-  load_vehicle_csv(imu, 1e-3, VehicleCsvOptions{kG, 0.25, {}}, &w);
+  load_vehicle_csv(imu, 1e-3, VehicleCsvOptions{kGravity, 0.25, {}}, &w);
   REQUIRE(w.size() == 1);
   CHECK_THAT(w[0], Catch::Contains(imu.string()) && Catch::Contains("specific force") && Catch::Contains("fx_mps2, fy_mps2, fz_mps2"));
   w.clear();
-  load_vehicle_csv(car, 1e-3, VehicleCsvOptions{kG, 0.25, {}}, &w);
+  load_vehicle_csv(car, 1e-3, VehicleCsvOptions{kGravity, 0.25, {}}, &w);
   CHECK(w.empty());
 }

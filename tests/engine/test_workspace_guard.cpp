@@ -10,7 +10,7 @@
 using namespace motioncue;
 
 namespace {
-constexpr double kDt = 1e-3;
+constexpr double kGuardDt = 1e-3;
 
 struct Limits {
   double lo, hi, vmax, amax;
@@ -26,15 +26,15 @@ void check_command(const LegState& prev, const LegState& cmd, const Limits& l) {
   REQUIRE(cmd.acceleration.cwiseAbs().maxCoeff() <= l.amax * (1 + 1e-12));
   // Continuity: the length moves by at most what the bounded velocity and acceleration allow,
   // the velocity by at most a_max·dt.
-  REQUIRE((cmd.length - prev.length).cwiseAbs().maxCoeff() <= l.vmax * kDt + 0.5 * l.amax * kDt * kDt + 1e-12);
-  REQUIRE((cmd.velocity - prev.velocity).cwiseAbs().maxCoeff() <= l.amax * kDt * (1 + 1e-12));
+  REQUIRE((cmd.length - prev.length).cwiseAbs().maxCoeff() <= l.vmax * kGuardDt + 0.5 * l.amax * kGuardDt * kGuardDt + 1e-12);
+  REQUIRE((cmd.velocity - prev.velocity).cwiseAbs().maxCoeff() <= l.amax * kGuardDt * (1 + 1e-12));
 }
 }  // namespace
 
 TEST_CASE("guard: random, violent, discontinuous requests never leave the limits", "[guard][slow]") {
   const auto& m = test::default_platform();
   const GuardParams gp;
-  WorkspaceGuard guard(m.limits(), gp, kDt);
+  WorkspaceGuard guard(m.limits(), gp, kGuardDt);
   const Limits l{m.limits().leg_length_min + gp.stroke_margin, m.limits().leg_length_max - gp.stroke_margin,
                  m.limits().leg_velocity_max, m.limits().leg_acceleration_max};
   std::mt19937_64 rng(51);
@@ -59,14 +59,14 @@ TEST_CASE("guard: random, violent, discontinuous requests never leave the limits
             break;
           case 1:
             desired.velocity[k] = 20.0 * (u(rng) - 0.5);
-            desired.length[k] += desired.velocity[k] * kDt;
+            desired.length[k] += desired.velocity[k] * kGuardDt;
             desired.acceleration[k] = 1e4 * (u(rng) - 0.5);
             break;
           case 2: {
             const double w = 1.0 + 30.0 * double(k), A = 0.6;
-            desired.length[k] = m.neutral_lengths()[k] + A * std::sin(w * i * kDt);
-            desired.velocity[k] = A * w * std::cos(w * i * kDt);
-            desired.acceleration[k] = -A * w * w * std::sin(w * i * kDt);
+            desired.length[k] = m.neutral_lengths()[k] + A * std::sin(w * i * kGuardDt);
+            desired.velocity[k] = A * w * std::cos(w * i * kGuardDt);
+            desired.acceleration[k] = -A * w * w * std::sin(w * i * kGuardDt);
             break;
           }
           case 3:
@@ -91,11 +91,11 @@ TEST_CASE("guard: random, violent, discontinuous requests never leave the limits
 
 TEST_CASE("guard: a feasible request is followed exactly enough", "[guard]") {
   const auto& m = test::default_platform();
-  WorkspaceGuard guard(m.limits(), GuardParams{}, kDt);
+  WorkspaceGuard guard(m.limits(), GuardParams{}, kGuardDt);
   guard.reset(m.neutral_lengths());
   double worst = 0.0;
   for (int i = 1; i <= 5000; ++i) {
-    const double t = i * kDt, w = 2.0, A = 0.05;
+    const double t = i * kGuardDt, w = 2.0, A = 0.05;
     LegState d;
     d.length = m.neutral_lengths().array() + A * std::sin(w * t);
     d.velocity.setConstant(A * w * std::cos(w * t));
@@ -113,12 +113,12 @@ TEST_CASE("guard: a request with large jerk is followed on every tick, not one t
   // A leg request with jerk 200 m/s³ (a stiff onset): holding the end-of-tick acceleration
   // over the tick would leave the command j·dt/(2ω²) ≈ 60 µm behind at 40 rad/s.
   const auto& m = test::default_platform();
-  WorkspaceGuard guard(m.limits(), GuardParams{}, kDt);
+  WorkspaceGuard guard(m.limits(), GuardParams{}, kGuardDt);
   guard.reset(m.neutral_lengths());
   const double j = 200.0, T = 0.03;  // jerk for 30 ms (to 6 m/s²), then constant acceleration
   double worst = 0.0;
   for (int i = 1; i <= 90; ++i) {  // to 0.45 m/s, below v_max
-    const double t = i * kDt, tau = std::min(t, T), r = std::max(0.0, t - T);
+    const double t = i * kGuardDt, tau = std::min(t, T), r = std::max(0.0, t - T);
     LegState d;
     const double a = j * tau;
     const double v = 0.5 * j * tau * tau + j * T * r;
@@ -138,14 +138,14 @@ TEST_CASE("guard: a request with large jerk is followed on every tick, not one t
 TEST_CASE("guard: running into a stroke end slows the leg smoothly", "[guard]") {
   const auto& m = test::default_platform();
   const GuardParams gp;
-  WorkspaceGuard guard(m.limits(), gp, kDt);
+  WorkspaceGuard guard(m.limits(), gp, kGuardDt);
   guard.reset(m.neutral_lengths());
   LegState d;
   d.length = m.neutral_lengths();
   double max_decel = 0.0, prev_a = 0.0, max_jerk_step = 0.0;
   for (int i = 0; i < 4000; ++i) {
     d.velocity.setConstant(0.2);  // a steady request that runs through the upper end
-    d.length.array() += 0.2 * kDt;
+    d.length.array() += 0.2 * kGuardDt;
     d.acceleration.setZero();
     const LegState& c = guard.step(d);
     max_decel = std::max(max_decel, -c.acceleration.minCoeff());
@@ -166,7 +166,7 @@ TEST_CASE("guard: a leg reset outside the usable stroke is brought back in smoot
   // reset keeps them, and the next steps move the legs back in within the limits.
   const auto& m = test::default_platform();
   const GuardParams gp;
-  WorkspaceGuard guard(m.limits(), gp, kDt);
+  WorkspaceGuard guard(m.limits(), gp, kGuardDt);
   const Limits l{m.limits().leg_length_min + gp.stroke_margin, m.limits().leg_length_max - gp.stroke_margin,
                  m.limits().leg_velocity_max, m.limits().leg_acceleration_max};
   LegVector start;
@@ -190,8 +190,8 @@ TEST_CASE("guard: a leg reset outside the usable stroke is brought back in smoot
     REQUIRE(c.length.allFinite());
     REQUIRE(c.velocity.cwiseAbs().maxCoeff() <= l.vmax * (1 + 1e-12));
     REQUIRE(c.acceleration.cwiseAbs().maxCoeff() <= l.amax * (1 + 1e-12));
-    REQUIRE((c.length - prev.length).cwiseAbs().maxCoeff() <= l.vmax * kDt + 0.5 * l.amax * kDt * kDt + 1e-12);
-    REQUIRE((c.velocity - prev.velocity).cwiseAbs().maxCoeff() <= l.amax * kDt * (1 + 1e-12));
+    REQUIRE((c.length - prev.length).cwiseAbs().maxCoeff() <= l.vmax * kGuardDt + 0.5 * l.amax * kGuardDt * kGuardDt + 1e-12);
+    REQUIRE((c.velocity - prev.velocity).cwiseAbs().maxCoeff() <= l.amax * kGuardDt * (1 + 1e-12));
     for (int k = 0; k < 6; ++k) {
       // Outside the stroke a leg only ever moves inwards.
       if (start[k] < l.lo) REQUIRE(c.length[k] >= lo_seen[k] - 1e-15);

@@ -51,7 +51,7 @@ set(cfg "${prefix}/share/motioncue/config")
 set(ENV{LD_LIBRARY_PATH} "${prefix}/lib")
 run("consumer configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DWITH_DAEMON=${daemon_flag})
-run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer")
+run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" --parallel 2)
 run("consumer (shared)" "${WORK_DIR}/consumer/consumer" "${cfg}/platforms/default.toml")
 run("consumer_config (shared)" "${WORK_DIR}/consumer/consumer_config" "${cfg}")
 if(WITH_DAEMON)
