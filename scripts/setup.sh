@@ -208,7 +208,7 @@ if [[ -n "$san_dir" ]]; then
     -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
   # MOTIONCUE_SANITIZERS=1 (the README's test command, CI): the core and configuration unit
   # tests and the harnesses, what fits CI's time; =all: every target of the tree.
-  san_targets=(--target motioncue_tests motioncue_fuzz_all)
+  san_targets=(--target motioncue_tests motioncue_fuzz_all motioncue_config_copy)
   [[ "${MOTIONCUE_SANITIZERS}" == all ]] && san_targets=()
   say "building $san_dir with $jobs jobs (${san_targets[*]:-every target})"
   cmake --build "$san_dir" --parallel "$jobs" "${san_targets[@]}"

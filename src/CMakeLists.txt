@@ -40,9 +40,10 @@ add_library(motioncue_core
   core/hydraulics/plant_trapezoidal.cpp
   core/engine/engine.cpp
 )
-# The two heaviest files compile on their own, beside the batches (they would be the tail of
+# The three heaviest files compile on their own, beside the batches (they would be the tail of
 # a unity build on two cores).
-set_source_files_properties(core/cueing/mpc_qp.cpp core/engine/engine.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(core/cueing/mpc_qp.cpp core/engine/engine.cpp core/cueing/lti_filter.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(motioncue::core ALIAS motioncue_core)
 motioncue_library_properties(motioncue_core core)
 target_include_directories(motioncue_core PUBLIC

@@ -12,7 +12,7 @@
 ///
 /// The dense linear algebra of construction, reset and the frequency responses (a matrix
 /// exponential and LU factorisations) is compiled once, in the core library
-/// (src/core/cueing/lti_filter.cpp), for state dimensions 1 to kMaxLtiOrder: instantiated
+/// (src/core/cueing/lti_filter.cpp), for state dimensions 1 to kMaxLtiOrder (3): instantiated
 /// in every file that includes this header it cost each of them 10-20 s of compilation.
 
 #include <complex>
@@ -22,7 +22,7 @@
 namespace motioncue {
 
 /// The largest state dimension N the library instantiates DiscreteLti's algebra for.
-inline constexpr int kMaxLtiOrder = 6;
+inline constexpr int kMaxLtiOrder = 3;
 
 namespace detail {
 /// First-order-hold discretisation: Φ = e^{AT}, Γ_a, Γ_b from one exponential of the
@@ -51,9 +51,6 @@ Eigen::Matrix<std::complex<double>, N, 1> lti_shifted_solve(const Eigen::Matrix<
 MOTIONCUE_LTI_EXTERN(1)
 MOTIONCUE_LTI_EXTERN(2)
 MOTIONCUE_LTI_EXTERN(3)
-MOTIONCUE_LTI_EXTERN(4)
-MOTIONCUE_LTI_EXTERN(5)
-MOTIONCUE_LTI_EXTERN(6)
 #undef MOTIONCUE_LTI_EXTERN
 }  // namespace detail
 

@@ -1,5 +1,7 @@
 // The dense algebra of DiscreteLti and ContinuousLti (include/motioncue/cueing/lti_filter.hpp),
-// compiled once for state dimensions 1 to kMaxLtiOrder.
+// compiled once for state dimensions 1 to kMaxLtiOrder (3: what the washout, the vestibular
+// models, the half-car and the input conditioning use; each dimension more costs about 15 s of
+// compilation at -O3).
 
 #include "motioncue/cueing/lti_filter.hpp"
 
@@ -49,8 +51,5 @@ Eigen::Matrix<std::complex<double>, N, 1> lti_shifted_solve(const Eigen::Matrix<
 MOTIONCUE_LTI_INSTANTIATE(1)
 MOTIONCUE_LTI_INSTANTIATE(2)
 MOTIONCUE_LTI_INSTANTIATE(3)
-MOTIONCUE_LTI_INSTANTIATE(4)
-MOTIONCUE_LTI_INSTANTIATE(5)
-MOTIONCUE_LTI_INSTANTIATE(6)
 
 }  // namespace motioncue::detail
