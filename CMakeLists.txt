@@ -13,9 +13,10 @@ option(MOTIONCUE_LCM_JAVA "Build the Java LCM types (motioncue_lcmtypes.jar, for
 # templates they share are parsed and instantiated once per batch instead of once per file:
 # about 40 % less CPU time for the shared-library build (docs/testing.md has the figures).
 option(MOTIONCUE_UNITY_BUILD "Compile each target's sources in batches (CMake's unity build)" ON)
+set(MOTIONCUE_UNITY_BATCH_SIZE 6 CACHE STRING "Files per unity batch (0: a target's files in one)")
 if(MOTIONCUE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
-  set(CMAKE_UNITY_BUILD_BATCH_SIZE 6)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${MOTIONCUE_UNITY_BATCH_SIZE})
 endif()
 option(BUILD_SHARED_LIBS "Build the motioncue libraries shared (SOVERSION major.minor) instead of static" OFF)
 find_package(Python3 COMPONENTS Interpreter)

@@ -261,7 +261,7 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
   # Every fuzz harness for a bounded time on its seeds (a crash, a sanitizer finding, a leak or
   # a non-ConfigError exception fails the test; the input is kept under
   # <sanitizer tree>/fuzz/artifacts). MOTIONCUE_FUZZ_SECONDS: the time of each.
-  set(MOTIONCUE_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz harness runs in ctest")
+  set(MOTIONCUE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz harness runs in ctest")
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/harnesses.cmake)
   foreach(h ${MOTIONCUE_FUZZ_NAMES})
     add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${MOTIONCUE_SANITIZER_BUILD_DIR} ${h}

@@ -14,10 +14,11 @@ else()
   set(daemon_flag OFF)
 endif()
 # Built without optimisation (-O0, no debug info): this test is about what is installed and
-# how a consumer links it, not speed; -O3 cost 7-8 min of the suite's 2 cores.
+# how a consumer links it, not speed; -O3 cost 7-8 min of the suite's 2 cores. Each library's
+# files in one unity batch: the templates they share instantiated once per library.
 run("shared configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${build}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Debug
     -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0
-    -DBUILD_SHARED_LIBS=ON -DMOTIONCUE_BUILD_APPS=OFF -DMOTIONCUE_BUILD_TESTS=OFF -DMOTIONCUE_BUILD_BENCHMARKS=OFF
+    -DMOTIONCUE_UNITY_BATCH_SIZE=0 -DBUILD_SHARED_LIBS=ON -DMOTIONCUE_BUILD_APPS=OFF -DMOTIONCUE_BUILD_TESTS=OFF -DMOTIONCUE_BUILD_BENCHMARKS=OFF
     -DMOTIONCUE_LCM_JAVA=OFF -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_BUILD_DAEMON=${daemon_flag} -Dproxsuite_DIR=${proxsuite_DIR}
     -DMOTIONCUE_DAQP_SOURCE_DIR=${DAQP_DIR})
 run("shared build" ${CMAKE_COMMAND} --build "${build}" --parallel 2)
