@@ -11,9 +11,9 @@ option(MOTIONCUE_BUILD_DAEMON "Build motioncued and the LCM messages (needs LCM)
 option(MOTIONCUE_LCM_JAVA "Build the Java LCM types (motioncue_lcmtypes.jar, for lcm-spy; needs a JDK and liblcm-java)" ON)
 # Unity build: each target's files compiled in batches, so that the Eigen, Catch2 and proxsuite
 # templates they share are parsed and instantiated once per batch instead of once per file:
-# about 40 % less CPU time for the shared-library build (docs/testing.md has the figures).
+# the main build 2 290 -> about 1 060 CPU-s with the compiled-once LTI algebra (docs/testing.md).
 option(MOTIONCUE_UNITY_BUILD "Compile each target's sources in batches (CMake's unity build)" ON)
-set(MOTIONCUE_UNITY_BATCH_SIZE 6 CACHE STRING "Files per unity batch (0: a target's files in one)")
+set(MOTIONCUE_UNITY_BATCH_SIZE 12 CACHE STRING "Files per unity batch (0: a target's files in one)")
 if(MOTIONCUE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE ${MOTIONCUE_UNITY_BATCH_SIZE})

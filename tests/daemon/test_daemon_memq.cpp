@@ -9,7 +9,7 @@ using test::DaemonHarness;
 using St = platform_status_t;
 
 namespace {
-vehicle_state_t weave(std::int64_t seq, double t) { return DaemonHarness::sample(seq, t, 1.5 * std::sin(0.8 * t), 2.0 * std::sin(1.1 * t), 0.1 * std::sin(1.1 * t)); }
+vehicle_state_t memq_weave(std::int64_t seq, double t) { return DaemonHarness::sample(seq, t, 1.5 * std::sin(0.8 * t), 2.0 * std::sin(1.1 * t), 0.1 * std::sin(1.1 * t)); }
 }  // namespace
 
 TEST_CASE("daemon: no input at start stays PARKED and refuses ENGAGE", "[daemon][memq]") {
@@ -72,7 +72,7 @@ TEST_CASE("daemon: bursts, reordering and duplicates are counted and never reach
   h.stop_feeding();
   // A burst of 50 samples at once, then the same seqs again (duplicates), then backwards.
   const std::int64_t base = 100000;
-  for (int i = 0; i < 50; ++i) h.publish(h.dp.vehicle_channel, weave(base + i, 0.001 * i));
+  for (int i = 0; i < 50; ++i) h.publish(h.dp.vehicle_channel, memq_weave(base + i, 0.001 * i));
   for (int i = 0; i < 50; ++i) h.publish(h.dp.vehicle_channel, DaemonHarness::sample(base + i, 0.001 * i, 40.0, -40.0, 5.0));
   for (int i = 0; i < 20; ++i) h.publish(h.dp.vehicle_channel, DaemonHarness::sample(base - 100 + i, 0.0, 40.0, 40.0, -5.0));
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_out_of_order >= 70; }));
@@ -98,7 +98,7 @@ TEST_CASE("daemon: garbage, truncated and wrong-type packets are counted", "[dae
 TEST_CASE("daemon: NaN and absurd fields are rejected", "[daemon][memq]") {
   DaemonHarness h;
   h.feed([](std::int64_t seq, double t) {
-    vehicle_state_t v = weave(seq, t);
+    vehicle_state_t v = memq_weave(seq, t);
     if (seq % 3 == 1) v.accel_mps2[1] = std::numeric_limits<double>::quiet_NaN();
     if (seq % 3 == 2) v.angular_velocity_radps[0] = 1e6;
     return v;
@@ -116,7 +116,7 @@ TEST_CASE("daemon: a vehicle reset fades the cue out and in, no spike", "[daemon
   DaemonHarness h;
   std::atomic<int> resets{0};
   h.feed([&](std::int64_t seq, double t) {
-    vehicle_state_t v = weave(seq, t);
+    vehicle_state_t v = memq_weave(seq, t);
     v.reset_count = resets;
     if (resets > 0) v.accel_mps2[0] = -8.0;  // a very different state after the teleport
     return v;
@@ -128,9 +128,9 @@ TEST_CASE("daemon: a vehicle reset fades the cue out and in, no spike", "[daemon
   resets = 1;
   REQUIRE(h.wait_status([](const St& s) { return s.vehicle_resets >= 1; }));
   // Faded out to 0 and back in to 1 (0.3 s each way here; longer when load delays ticks).
-  using Cmd = actuator_command_t;
-  REQUIRE(h.wait_command([](const Cmd& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 0.0; }, 2.0));
-  REQUIRE(h.wait_command([](const Cmd& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 1.0; }, 2.0));
+  using Command = actuator_command_t;
+  REQUIRE(h.wait_command([](const Command& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 0.0; }, 2.0));
+  REQUIRE(h.wait_command([](const Command& c) { return c.state == int(St::ENGAGED) && c.cue_gain == 1.0; }, 2.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto cmds = h.commands();
   bool dipped = false;

@@ -9,16 +9,16 @@ using namespace motioncue;
 
 namespace {
 
-const std::string& default_text() {
+const std::string& servo_default_text() {
   static const std::string t = test::read_file(test::config_dir() / "servo" / "default.toml");
   return t;
 }
 
-ConfigError load_modified(const std::string& from, const std::string& to) {
+ConfigError servo_load_modified(const std::string& from, const std::string& to) {
   return test::load_modified_config("servo/default.toml", from, to, [](const auto& f) { return load_servo_config(f); });
 }
 
-int line_in_default(const std::string& needle) { return test::line_of(default_text(), needle); }
+int servo_line_in_default(const std::string& needle) { return test::line_of(servo_default_text(), needle); }
 
 }  // namespace
 
@@ -48,55 +48,55 @@ TEST_CASE("the shipped servo file loads, in SI", "[config][servo]") {
 }
 
 TEST_CASE("servo config error: zero proportional gain", "[config][servo]") {
-  const auto e = load_modified("proportional_gain_mA_per_mm = 1.0", "proportional_gain_mA_per_mm = 0.0");
+  const auto e = servo_load_modified("proportional_gain_mA_per_mm = 1.0", "proportional_gain_mA_per_mm = 0.0");
   CHECK(e.key() == "[pid] proportional_gain_mA_per_mm");
-  CHECK(e.line() == line_in_default("proportional_gain_mA_per_mm = 1.0"));
+  CHECK(e.line() == servo_line_in_default("proportional_gain_mA_per_mm = 1.0"));
   CHECK_THAT(e.what(), Catch::Contains("> 0"));
 }
 
 TEST_CASE("servo config error: negative integral gain", "[config][servo]") {
-  const auto e = load_modified("integral_gain_mA_per_mm_s = 10.0", "integral_gain_mA_per_mm_s = -10.0");
+  const auto e = servo_load_modified("integral_gain_mA_per_mm_s = 10.0", "integral_gain_mA_per_mm_s = -10.0");
   CHECK(e.key() == "[pid] integral_gain_mA_per_mm_s");
-  CHECK(e.line() == line_in_default("integral_gain_mA_per_mm_s = 10.0"));
+  CHECK(e.line() == servo_line_in_default("integral_gain_mA_per_mm_s = 10.0"));
   CHECK_THAT(e.what(), Catch::Contains("-10") && Catch::Contains(">= 0"));
 }
 
 TEST_CASE("servo config error: derivative filter of zero", "[config][servo]") {
-  const auto e = load_modified("derivative_filter_ms = 2.0", "derivative_filter_ms = 0");
+  const auto e = servo_load_modified("derivative_filter_ms = 2.0", "derivative_filter_ms = 0");
   CHECK(e.key() == "[pid] derivative_filter_ms");
   CHECK_THAT(e.what(), Catch::Contains("(0, 1000]"));
 }
 
 TEST_CASE("servo config error: a switch that is not a boolean", "[config][servo]") {
-  const auto e = load_modified("velocity = true", "velocity = \"yes\"");
+  const auto e = servo_load_modified("velocity = true", "velocity = \"yes\"");
   CHECK(e.key() == "[feedforward] velocity");
-  CHECK(e.line() == line_in_default("velocity = true"));
+  CHECK(e.line() == servo_line_in_default("velocity = true"));
   CHECK_THAT(e.what(), Catch::Contains("true or false"));
 }
 
 TEST_CASE("servo config error: unknown integrator", "[config][servo]") {
-  const auto e = load_modified("integrator = \"cvode\"", "integrator = \"euler\"");
+  const auto e = servo_load_modified("integrator = \"cvode\"", "integrator = \"euler\"");
   CHECK(e.key() == "[plant] integrator");
-  CHECK(e.line() == line_in_default("integrator = \"cvode\""));
+  CHECK(e.line() == servo_line_in_default("integrator = \"cvode\""));
   CHECK_THAT(e.what(), Catch::Contains("euler") && Catch::Contains("cvode, rk4, trapezoidal"));
 }
 
 TEST_CASE("servo config error: tolerance out of range", "[config][servo]") {
-  const auto e = load_modified("relative_tolerance = 1e-5", "relative_tolerance = 0.1");
+  const auto e = servo_load_modified("relative_tolerance = 1e-5", "relative_tolerance = 0.1");
   CHECK(e.key() == "[plant] relative_tolerance");
-  CHECK(e.line() == line_in_default("relative_tolerance = 1e-5"));
+  CHECK(e.line() == servo_line_in_default("relative_tolerance = 1e-5"));
   CHECK_THAT(e.what(), Catch::Contains("0.1") && Catch::Contains("(0, 0.01]"));
 }
 
 TEST_CASE("servo config error: work cap of zero steps", "[config][servo]") {
-  const auto e = load_modified("max_steps_per_period = 200", "max_steps_per_period = 0");
+  const auto e = servo_load_modified("max_steps_per_period = 200", "max_steps_per_period = 0");
   CHECK(e.key() == "[plant] max_steps_per_period");
   CHECK_THAT(e.what(), Catch::Contains("integer in [1, 100000]"));
 }
 
 TEST_CASE("servo config error: band solver with the coupled load model", "[config][servo]") {
   std::string from = "linear_solver = \"block\"";
-  std::string text = default_text();
+  std::string text = servo_default_text();
   text.replace(text.find(from), from.size(), "linear_solver = \"band\"");
   from = "load_model = \"reference\"";
   text.replace(text.find(from), from.size(), "load_model = \"coupled\"");
@@ -108,13 +108,13 @@ TEST_CASE("servo config error: band solver with the coupled load model", "[confi
     FAIL("no ConfigError");
   } catch (const ConfigError& e) {
     CHECK(e.key() == "[plant] linear_solver");
-    CHECK(e.line() == line_in_default("linear_solver = \"block\""));
+    CHECK(e.line() == servo_line_in_default("linear_solver = \"block\""));
     CHECK_THAT(e.what(), Catch::Contains("couples all six legs"));
   }
 }
 
 TEST_CASE("servo config error: unknown table", "[config][servo]") {
-  const auto e = load_modified("[feedforward]", "[feed_forward]");
+  const auto e = servo_load_modified("[feedforward]", "[feed_forward]");
   CHECK(e.key() == "[feed_forward]");
   CHECK_THAT(e.what(), Catch::Contains("did you mean [feedforward]"));
 }

@@ -12,7 +12,7 @@
 using namespace motioncue;
 
 namespace {
-constexpr double kDt = 1e-3, kG = 9.81;
+constexpr double kConditioningDt = 1e-3, kG = 9.81;
 
 InputConditioningParams off() {
   InputConditioningParams p;
@@ -37,12 +37,12 @@ VehicleState level(double t, const Vector3& f, const Vector3& w = Vector3::Zero(
 }  // namespace
 
 TEST_CASE("input conditioning: everything off passes a sample through", "[vehicle][input_conditioning]") {
-  InputConditioning c(off(), kDt, kG);
+  InputConditioning c(off(), kConditioningDt, kG);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-3.0, 3.0), ang(-0.3, 0.3);
   for (int i = 1; i <= 2000; ++i) {
     VehicleState v;
-    v.time = i * kDt;
+    v.time = i * kConditioningDt;
     v.a_IVo_V = Vector3(u(rng), u(rng), u(rng));
     v.w_IV_V = Vector3(u(rng), u(rng), u(rng)) * 0.1;
     v.dw_IV_V = Vector3(u(rng), u(rng), u(rng));
@@ -64,13 +64,13 @@ TEST_CASE("input conditioning: the low-pass is the Butterworth filter it claims 
   p.specific_force[0] = {2, 15.0};
   p.angular_rate[2] = {1, 5.0};
   for (const double omega : {3.98, 25.0, 94.2, 300.0}) {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     // Drive f_x and w_z with sinusoids; fit the response over whole periods after 2 s.
     const double T = 2.0 * M_PI / omega;
-    const long n0 = std::lround(2.0 / kDt), n = std::lround(std::ceil(4.0 / T) * T / kDt);
+    const long n0 = std::lround(2.0 / kConditioningDt), n = std::lround(std::ceil(4.0 / T) * T / kConditioningDt);
     std::complex<double> yf = 0.0, yw = 0.0, uin = 0.0;
     for (long i = 1; i <= n0 + n; ++i) {
-      const double t = i * kDt, s = std::sin(omega * t);
+      const double t = i * kConditioningDt, s = std::sin(omega * t);
       const VehicleState& o = c.step(level(t, Vector3(s, 0.0, kG), Vector3(0.0, 0.0, s)));
       if (i <= n0) continue;
       const std::complex<double> e = std::polar(1.0, -omega * t);
@@ -85,7 +85,7 @@ TEST_CASE("input conditioning: the low-pass is the Butterworth filter it claims 
     INFO("omega " << omega << ": measured " << std::abs(Hf) << " / " << std::arg(Hf) * 180 / M_PI << " deg, analytic "
                   << std::abs(H2) << " / " << std::arg(H2) * 180 / M_PI);
     // The sampled sinusoid is not piecewise linear: the first-order hold is exact to O((ωT)²).
-    const double tol = 2e-4 + 0.1 * (omega * kDt) * (omega * kDt);
+    const double tol = 2e-4 + 0.1 * (omega * kConditioningDt) * (omega * kConditioningDt);
     CHECK(std::abs(Hf - H2) < tol * std::abs(H2) + 1e-6);
     CHECK(std::abs(Hw - H1) < tol * std::abs(H1) + 1e-6);
     // The discrete response the OMCT's linear model uses, against the measured one.
@@ -94,7 +94,7 @@ TEST_CASE("input conditioning: the low-pass is the Butterworth filter it claims 
     CHECK(c.force_response(1, omega) == std::complex<double>(1.0));  // order 0
   }
   // The shipped default's phase at 3.98 rad/s: −atan(√2 u/(1 − u²)), u = 3.98/(2π·15).
-  InputConditioning d(InputConditioningParams{}, kDt, kG);
+  InputConditioning d(InputConditioningParams{}, kConditioningDt, kG);
   const double u = 3.98 / (2.0 * M_PI * 15.0);
   CHECK(-std::arg(d.force_response(0, 3.98)) * 180 / M_PI ==
         Approx(std::atan2(std::sqrt(2.0) * u, 1.0 - u * u) * 180 / M_PI).epsilon(1e-4));
@@ -107,13 +107,13 @@ TEST_CASE("input conditioning: the angular acceleration is the derivative of the
     InputConditioningParams p = off();
     for (auto& l : p.angular_rate) l = {order, 8.0};
     for (const bool noisy : {false, true}) {
-      InputConditioning c(p, kDt, kG);
+      InputConditioning c(p, kConditioningDt, kG);
       std::mt19937 rng(3);
       std::normal_distribution<double> noise(0.0, noisy ? 0.05 : 0.0);
       Vector3 w_prev = Vector3::Zero(), dw_prev = Vector3::Zero(), w_raw_prev = Vector3::Zero();
       double worst = 0.0, largest = 0.0, raw_largest = 0.0;
       for (int i = 1; i <= 3000; ++i) {
-        const double t = i * kDt;
+        const double t = i * kConditioningDt;
         // A yaw manoeuvre, with gyro noise or without.
         const Vector3 w(noise(rng), noise(rng), 0.3 * std::sin(2.0 * t) + noise(rng));
         VehicleState v = level(t, Vector3(0.0, 0.0, kG), w);
@@ -121,9 +121,9 @@ TEST_CASE("input conditioning: the angular acceleration is the derivative of the
         const VehicleState& o = c.step(v);
         // Trapezoid: (w_k − w_{k−1})/T = mean of the exact derivative's end values, to O(T²·w‴).
         if (i > 200) {
-          worst = std::max(worst, ((o.w_IV_V - w_prev) / kDt - 0.5 * (o.dw_IV_V + dw_prev)).cwiseAbs().maxCoeff());
+          worst = std::max(worst, ((o.w_IV_V - w_prev) / kConditioningDt - 0.5 * (o.dw_IV_V + dw_prev)).cwiseAbs().maxCoeff());
           largest = std::max(largest, o.dw_IV_V.cwiseAbs().maxCoeff());
-          raw_largest = std::max(raw_largest, ((w - w_raw_prev) / kDt).cwiseAbs().maxCoeff());
+          raw_largest = std::max(raw_largest, ((w - w_raw_prev) / kConditioningDt).cwiseAbs().maxCoeff());
         }
         w_prev = o.w_IV_V, dw_prev = o.dw_IV_V, w_raw_prev = w;
       }
@@ -144,7 +144,7 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
   p.force_spike_rate = 400.0;
   p.rate_spike_rate = 40.0;
   SECTION("a 15 m/s² one-sample spike in a 100 Hz recording (zero-order hold at 1 kHz)") {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     double worst = 0.0;
     for (int i = 1; i <= 2000; ++i) {
       const double ts = std::floor(i / 10.0) * 0.01;  // the sample held for 10 ticks
@@ -158,10 +158,10 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
     CHECK(c.spikes() >= 1);
   }
   SECTION("the same spike linearly interpolated at 1 kHz (replay)") {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     double worst = 0.0;
     for (int i = 1; i <= 2000; ++i) {
-      const double t = i * kDt;
+      const double t = i * kConditioningDt;
       const double base = 1.5 * std::sin(0.8 * t);
       const double spike = 15.0 * std::max(0.0, 1.0 - std::abs(t - 1.0) / 0.01);  // a triangle ±10 ms
       const VehicleState& o = c.step(level(t, Vector3(base, spike, kG)));
@@ -172,7 +172,7 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
     CHECK(c.spikes() >= 10);
   }
   SECTION("a real 6 m/s² step in a recording is held at most spike_hold, then followed") {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     int first = -1;
     for (int i = 1; i <= 200; ++i) {
       const double ts = std::floor(i / 10.0) * 0.01;
@@ -183,7 +183,7 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
     CHECK(first <= 50 + 50 + 10);    // accepted after 50 ms: a departure that lasts is real
   }
   SECTION("a 4 m/s² braking onset over 0.1 s is never held") {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     for (int i = 1; i <= 400; ++i) {
       const double ts = std::floor(i / 10.0) * 0.01;
       const VehicleState& o = c.step(level(ts, Vector3(-4.0 * std::clamp((ts - 0.1) / 0.1, 0.0, 1.0), 0.0, kG)));
@@ -192,9 +192,9 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
     CHECK(c.spikes() == 0);
   }
   SECTION("a smooth drive with road vibration has no spike") {
-    InputConditioning c(p, kDt, kG);
+    InputConditioning c(p, kConditioningDt, kG);
     for (int i = 1; i <= 5000; ++i) {
-      const double t = i * kDt;
+      const double t = i * kConditioningDt;
       const double vib = 0.7 * std::sin(2 * M_PI * 12.0 * t) + 0.3 * std::sin(2 * M_PI * 27.0 * t + 1.0);
       c.step(level(t, Vector3(2.0 * std::sin(0.5 * t), 2.0 * std::cos(0.7 * t), kG + vib), Vector3(0, 0, 0.4 * std::sin(t))));
     }
@@ -204,7 +204,7 @@ TEST_CASE("input conditioning: an isolated spike is held, a real step gets throu
 
 TEST_CASE("input conditioning: the fade starts at rest f = (0, 0, g), never f = 0", "[vehicle][input_conditioning]") {
   InputConditioningParams p;  // the shipped default: 1 s fade-in, 15 Hz low-pass
-  InputConditioning c(p, kDt, kG);
+  InputConditioning c(p, kConditioningDt, kG);
   // A recording starting mid-drive: accelerating at 1.5 m/s², yawing, pitched nose-up 3°.
   VehicleState v;
   v.pitch = -0.05;
@@ -213,7 +213,7 @@ TEST_CASE("input conditioning: the fade starts at rest f = (0, 0, g), never f = 
   const Vector3 f_in = f_of(v);
   double fx_prev = 0.0, max_step = 0.0;
   for (int i = 1; i <= 3000; ++i) {
-    v.time = i * kDt;
+    v.time = i * kConditioningDt;
     const VehicleState& o = c.step(v);
     const Vector3 f = f_of(o);
     if (i == 1) {
@@ -229,7 +229,7 @@ TEST_CASE("input conditioning: the fade starts at rest f = (0, 0, g), never f = 
   }
   CHECK((f_of(c.output()) - f_in).norm() < 1e-9);  // faded in and settled
   CHECK(c.output().w_IV_V.z() == Approx(0.2));
-  CHECK(max_step < f_in.x() * 1.875 * kDt * 1.01);  // the quintic's peak slope 1.875/T on f_x
+  CHECK(max_step < f_in.x() * 1.875 * kConditioningDt * 1.01);  // the quintic's peak slope 1.875/T on f_x
   SECTION("a caller's gain of 0 is rest, whatever the attitude") {
     const VehicleState& o = c.step(v, 0.0);
     CHECK((f_of(o) - Vector3(0.0, 0.0, kG)).norm() < 1e-12);
@@ -241,8 +241,8 @@ TEST_CASE("input conditioning: the fade starts at rest f = (0, 0, g), never f = 
 
 TEST_CASE("input conditioning: a non-finite sample passes unchanged and never reaches the filters",
           "[vehicle][input_conditioning]") {
-  InputConditioning c(InputConditioningParams{}, kDt, kG);
-  for (int i = 1; i <= 1500; ++i) c.step(level(i * kDt, Vector3(1.0, 0.0, kG)));
+  InputConditioning c(InputConditioningParams{}, kConditioningDt, kG);
+  for (int i = 1; i <= 1500; ++i) c.step(level(i * kConditioningDt, Vector3(1.0, 0.0, kG)));
   VehicleState bad = level(1.501, Vector3(1.0, 0.0, kG));
   bad.a_IVo_V.x() = std::nan("");
   CHECK(!c.step(bad).finite());
