@@ -199,12 +199,13 @@ if [[ -n "$san_dir" ]]; then
   if [[ ! -f "$san_dir/CMakeCache.txt" ]] && command -v ninja >/dev/null; then
     san_generator=(-G Ninja)
   fi
+  # Batches of 6 here: sanitized Clang -O1 took more CPU with 12 (932 against 844 CPU-s).
   say "configuring $san_dir (clang, ASan+UBSan, libFuzzer harnesses)"
   cmake -S "$here" -B "$san_dir" "${san_generator[@]}" -DCMAKE_BUILD_TYPE=Sanitize \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_C_FLAGS_SANITIZE="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only" \
     -DMOTIONCUE_SANITIZE=address,undefined -DMOTIONCUE_FUZZ=ON -DMOTIONCUE_BUILD_BENCHMARKS=OFF \
-    -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_LCM_JAVA=OFF \
+    -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_LCM_JAVA=OFF -DMOTIONCUE_UNITY_BATCH_SIZE=6 \
     -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" >/dev/null
   # MOTIONCUE_SANITIZERS=1 (the README's test command, CI): the core and configuration unit
   # tests and the harnesses, what fits CI's time; =all: every target of the tree.
