@@ -1,7 +1,8 @@
 include(Catch)
 
 # In a sanitizer tree (MOTIONCUE_SANITIZE) the Catch2 tests tagged [slow] -- those over 1.5 s
-# in Release, numerics run 20x slower and more under ASan+UBSan -- are not registered unless
+# in Release, numerics run 20x slower and more under ASan+UBSan, and those over 15 s sanitized
+# (the CVODE plant ran 70x slower: two of its three end-to-end tests) -- are not registered unless
 # MOTIONCUE_SANITIZE_SLOW is ON (docs/testing.md): the short ones reach the same code.
 option(MOTIONCUE_SANITIZE_SLOW "In a sanitizer tree, also register the [slow] Catch2 tests" OFF)
 set(_catch_spec "")
@@ -11,6 +12,10 @@ endif()
 
 # Shared test support: custom Catch2 main with --random-count, platform helpers.
 add_library(motioncue_test_support STATIC support/main.cpp support/test_support.cpp)
+# The Catch2 runner (Catch2 2.x's implementation, one file) is built without optimisation,
+# alone: at -O3 it took 35 s of GCC and with ASan+UBSan at -O1 68 s of Clang, against 21 and
+# 19 s at -O0, and how fast the runner itself runs does not matter.
+set_source_files_properties(support/main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS -O0)
 target_include_directories(motioncue_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motioncue_test_support PUBLIC motioncue::motioncue Catch2::Catch2 nlohmann_json::nlohmann_json motioncue_warnings)
 target_compile_definitions(motioncue_test_support PUBLIC

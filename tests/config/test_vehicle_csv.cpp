@@ -62,7 +62,7 @@ std::string error_of(const fs::path& file, double max_gap = 0.25) {
 }  // namespace
 
 TEST_CASE("vehicle CSV: a drive given as specific force and as acceleration gives the same commands",
-          "[config][vehicle_csv]") {
+          "[config][vehicle_csv][slow]") {
   test::TempDir dir;
   write_both(dir.path / "acc.csv", dir.path / "sf.csv", 20.0, 0.01);
   const auto A = load_vehicle_csv(dir.path / "acc.csv", 1e-3, VehicleCsvOptions{kGravity, 0.25, {}});

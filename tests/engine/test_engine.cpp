@@ -331,7 +331,7 @@ TEST_CASE("engine config: the cueing file's gravity must be the platform's", "[e
   }
 }
 
-TEST_CASE("engine: a heavier, more damped twin piston is felt by the servo", "[engine][servo]") {
+TEST_CASE("engine: a heavier, more damped twin piston is felt by the servo", "[engine][servo][slow]") {
   // The load subtracts the nominal piston that the inverse dynamics carries; the plant
   // integrates the twin's. (Subtracting the twin's own M·L̈ + B·L̇ cancelled the change: ×5
   // both moved the error by 0.3 %.)

@@ -15,8 +15,17 @@ else()
 endif()
 # Built without optimisation (-O0, no debug info): this test is about what is installed and
 # how a consumer links it, not speed; -O3 cost 7-8 min of the suite's 2 cores. Each library's
-# files in one unity batch: the templates they share instantiated once per library.
-run("shared configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${build}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Debug
+# files in one unity batch: the templates they share instantiated once per library. Built by
+# Clang where there is one (scripts/setup.sh installs it for the sanitizer tree): at -O0 it
+# compiles these Eigen-heavy files in less than half GCC's time, and the consumers below,
+# built by the default compiler (GCC), then also check that the two link together.
+find_program(CLANG_CXX clang++)
+find_program(CLANG_C clang)
+set(compiler_flags "")
+if(CLANG_CXX AND CLANG_C)
+  set(compiler_flags -DCMAKE_CXX_COMPILER=${CLANG_CXX} -DCMAKE_C_COMPILER=${CLANG_C})
+endif()
+run("shared configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${build}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Debug ${compiler_flags}
     -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0
     -DMOTIONCUE_UNITY_BATCH_SIZE=0 -DBUILD_SHARED_LIBS=ON -DMOTIONCUE_BUILD_APPS=OFF -DMOTIONCUE_BUILD_TESTS=OFF -DMOTIONCUE_BUILD_BENCHMARKS=OFF
     -DMOTIONCUE_LCM_JAVA=OFF -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_BUILD_DAEMON=${daemon_flag} -Dproxsuite_DIR=${proxsuite_DIR}
@@ -51,7 +60,7 @@ set(cfg "${prefix}/share/motioncue/config")
 # find the installed libraries through LD_LIBRARY_PATH, as docs/architecture.md tells a vendor.
 set(ENV{LD_LIBRARY_PATH} "${prefix}/lib")
 run("consumer configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DWITH_DAEMON=${daemon_flag})
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DWITH_DAEMON=${daemon_flag})
 run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" --parallel 2)
 run("consumer (shared)" "${WORK_DIR}/consumer/consumer" "${cfg}/platforms/default.toml")
 run("consumer_config (shared)" "${WORK_DIR}/consumer/consumer_config" "${cfg}")
@@ -68,7 +77,7 @@ pkg_config_args(motioncue pc_args "-lmotioncue_core")
 if(pc_args MATCHES "sundials|daqp")
   message(FATAL_ERROR "pkg-config --libs of the shared build names private libraries: ${pc_args}")
 endif()
-run("pkg-config build (shared)" c++ -O2 "${SOURCE_DIR}/tests/install/consumer/main.cpp" -o "${WORK_DIR}/pc_consumer" ${pc_args})
+run("pkg-config build (shared)" c++ -O0 "${SOURCE_DIR}/tests/install/consumer/main.cpp" -o "${WORK_DIR}/pc_consumer" ${pc_args})
 run("pkg-config consumer (shared)" ${CMAKE_COMMAND} -E env "LD_LIBRARY_PATH=${prefix}/lib" "${WORK_DIR}/pc_consumer"
     "${cfg}/platforms/default.toml")
 message(STATUS "shared install test: everything passed")

@@ -22,8 +22,10 @@ if(WITH_DAEMON)
 else()
   set(daemon_flag OFF)
 endif()
+# The consumers are built without optimisation (-O0, no debug information): they check what
+# is installed and how it links, not speed, and at -O3 their Eigen code cost a minute of CI.
 run("consumer configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/build"
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DWITH_DAEMON=${daemon_flag})
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DWITH_DAEMON=${daemon_flag})
 run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/build" --parallel 2)
 set(cfg "${prefix}/share/motioncue/config")
 run("consumer (motioncue::motioncue)" "${WORK_DIR}/build/consumer" "${cfg}/platforms/default.toml")
@@ -38,13 +40,13 @@ endif()
 # 2. pkg-config only.
 set(ENV{PKG_CONFIG_PATH} "${prefix}/lib/pkgconfig")
 pkg_config_args(motioncue pc_args "-lmotioncue_core")
-run("pkg-config build (motioncue)" ${CXX} -O2 "${SOURCE_DIR}/tests/install/consumer/main.cpp" -o "${WORK_DIR}/pc_consumer" ${pc_args})
+run("pkg-config build (motioncue)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/main.cpp" -o "${WORK_DIR}/pc_consumer" ${pc_args})
 run("pkg-config consumer" "${WORK_DIR}/pc_consumer" "${cfg}/platforms/default.toml")
 if(WITH_DAEMON)
   pkg_config_args(motioncue-daemon pcd_args "-fno-strict-aliasing")
-  run("pkg-config build (motioncue-daemon)" ${CXX} -O3 "${SOURCE_DIR}/tests/install/consumer/daemon.cpp" -o "${WORK_DIR}/pc_daemon" ${pcd_args})
+  run("pkg-config build (motioncue-daemon)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/daemon.cpp" -o "${WORK_DIR}/pc_daemon" ${pcd_args})
   run("pkg-config daemon consumer" "${WORK_DIR}/pc_daemon" "${cfg}/motioncue.toml")
-  run("pkg-config build (lcm types)" ${CXX} -O3 "${SOURCE_DIR}/tests/install/consumer/lcmtypes.cpp" -o "${WORK_DIR}/pc_lcmtypes" ${pcd_args})
+  run("pkg-config build (lcm types)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/lcmtypes.cpp" -o "${WORK_DIR}/pc_lcmtypes" ${pcd_args})
   run("pkg-config lcm types consumer" "${WORK_DIR}/pc_lcmtypes")
 endif()
 

@@ -3,7 +3,7 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
-#include "support/test_support.hpp"
+#include "support/random_count.hpp"
 
 int main(int argc, char* argv[]) {
   Catch::Session session;

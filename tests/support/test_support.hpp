@@ -8,11 +8,9 @@
 
 #include "motioncue/kinematics/pose.hpp"
 #include "motioncue/platform_model.hpp"
+#include "support/random_count.hpp"
 
 namespace motioncue::test {
-
-int random_count();
-void set_random_count(int n);
 
 /// The source tree's config folder (tests may read the shipped files directly).
 std::filesystem::path config_dir();
