@@ -16,7 +16,8 @@ configure() {  # dir sanitizers [more cmake args]
   shift 2
   cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_C_FLAGS_SANITIZE="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -gline-tables-only" \
-    -DMOTIONCUE_SANITIZE="$san" -DMOTIONCUE_BUILD_BENCHMARKS=OFF \
+    -DMOTIONCUE_SANITIZE="$san" -DMOTIONCUE_BUILD_BENCHMARKS=OFF -DMOTIONCUE_BUILD_PYTHON=OFF -DMOTIONCUE_LCM_JAVA=OFF \
+    -DMOTIONCUE_UNITY_BATCH_SIZE=6 \
     -Dproxsuite_DIR="$proxsuite_dir" -DMOTIONCUE_DAQP_SOURCE_DIR="$daqp_src" "$@" >/dev/null
 }
 case "${1:-}" in

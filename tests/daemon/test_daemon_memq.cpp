@@ -23,7 +23,7 @@ TEST_CASE("daemon: no input at start stays PARKED and refuses ENGAGE", "[daemon]
 
 TEST_CASE("daemon: engage, cue, park: gap-free ticks inside the limits", "[daemon][memq]") {
   DaemonHarness h;
-  h.feed(weave);
+  h.feed(memq_weave);
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5; }));
   h.command(int(engine_command_t::ENGAGE));
   REQUIRE(h.wait_state(BaseState::Engaging, 2.0));
@@ -43,7 +43,7 @@ TEST_CASE("daemon: engage, cue, park: gap-free ticks inside the limits", "[daemo
 
 TEST_CASE("daemon: input stops mid-run: washes to neutral, parks, never resumes by itself", "[daemon][memq]") {
   DaemonHarness h;
-  h.feed(weave);
+  h.feed(memq_weave);
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5; }));
   h.command(int(engine_command_t::ENGAGE));
   REQUIRE(h.wait_state(BaseState::Engaged, 5.0));
@@ -53,7 +53,7 @@ TEST_CASE("daemon: input stops mid-run: washes to neutral, parks, never resumes 
   REQUIRE(h.wait_status([](const St& s) { return s.state == int(St::ENGAGED) && s.cue_gain < 0.5; }, 2.0));
   REQUIRE(h.wait_state(BaseState::Fault, 3.0));
   CHECK((h.last_status().faults & int(St::FAULT_INPUT_TIMEOUT)) != 0);
-  h.feed(weave);  // the input is back
+  h.feed(memq_weave);  // the input is back
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   CHECK(h.last_status().state == int(St::FAULT));  // latched: no cueing by itself
   h.command(int(engine_command_t::ENGAGE));       // engage while in FAULT: refused
@@ -65,7 +65,7 @@ TEST_CASE("daemon: input stops mid-run: washes to neutral, parks, never resumes 
 
 TEST_CASE("daemon: bursts, reordering and duplicates are counted and never reach the filters", "[daemon][memq]") {
   DaemonHarness h;
-  h.feed(weave);
+  h.feed(memq_weave);
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5; }));
   h.command(int(engine_command_t::ENGAGE));
   REQUIRE(h.wait_state(BaseState::Engaged, 5.0));
@@ -143,7 +143,7 @@ TEST_CASE("daemon: a vehicle reset fades the cue out and in, no spike", "[daemon
 
 TEST_CASE("daemon: a second publisher on the channel is counted and ignored", "[daemon][memq]") {
   DaemonHarness h;
-  h.feed(weave);
+  h.feed(memq_weave);
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5; }));
   for (int i = 0; i < 30; ++i) {
     vehicle_state_t v = DaemonHarness::sample(1000000 + i, 0.0, 30.0);
@@ -156,7 +156,7 @@ TEST_CASE("daemon: a second publisher on the channel is counted and ignored", "[
 
 TEST_CASE("daemon: a stop while ENGAGED parks, publishes a final status and exits 0", "[daemon][memq]") {
   DaemonHarness h;
-  h.feed(weave);
+  h.feed(memq_weave);
   REQUIRE(h.wait_status([](const St& s) { return s.inputs_accepted > 5; }));
   h.command(int(engine_command_t::ENGAGE));
   REQUIRE(h.wait_state(BaseState::Engaged, 5.0));
