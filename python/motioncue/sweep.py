@@ -46,7 +46,20 @@ from typing import Any, Callable, Iterable, Sequence
 
 from . import overrides as ov
 
-HERE = pathlib.Path(__file__).resolve().parents[2]
+
+
+def _project_root() -> pathlib.Path:
+    """The source tree, where the shipped config/ and build/bin/motioncue are. This file is
+    python/motioncue/sweep.py there, but the venv imports the build tree's copy,
+    build/python/motioncue/sweep.py: so look upwards for the tree's own markers."""
+    here = pathlib.Path(__file__).resolve()
+    for p in here.parents:
+        if (p / "scripts" / "setup.sh").is_file() and (p / "config" / "motioncue.toml").is_file():
+            return p
+    return here.parents[2]
+
+
+HERE = _project_root()
 DEFAULT_MOTIONCUE = str(HERE / "build" / "bin" / "motioncue")
 SHIPPED_DRIVES = ["config/scenarios/thesis_case1.toml", "config/scenarios/thesis_case2.toml",
                   "config/scenarios/double_lane_change.toml", "config/scenarios/hard_brake.toml"]

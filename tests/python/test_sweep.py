@@ -40,6 +40,20 @@ def run_cli(*args):
     return subprocess.run([sys.executable, "-m", "motioncue.sweep", *args], capture_output=True, text=True, cwd=ROOT)
 
 
+# ---- the documented commands' defaults -------------------------------------------------------
+def test_defaults_are_the_source_trees_files_from_the_imported_copy():
+    """docs/sweeps.md runs `python -m motioncue.tune --plant off ...` with no --motioncue, --config
+    or --scenario: the package the venv imports is the build tree's copy (build/python), and
+    its defaults must still be the source tree's config/ and build/bin/motioncue (they were
+    build/config/... and build/build/bin/motioncue)."""
+    from motioncue import tune
+    assert sweep.HERE == ROOT, f"imported from {sweep.__file__}"
+    assert pathlib.Path(sweep.DEFAULT_MOTIONCUE) == ROOT / "build" / "bin" / "motioncue"
+    for s in sweep.SHIPPED_DRIVES:
+        assert (sweep.HERE / s).is_file(), s
+    assert tune.DEFAULT_SPACE.is_file() and tune.DEFAULT_CONFIG.is_file()
+
+
 # ---- bad input ------------------------------------------------------------------------------
 
 def test_unknown_key_refused_naming_key_value_file(motioncue, tmp_path):
