@@ -24,5 +24,14 @@ fi
 mkdir -p "$corpus"
 # -timeout: one input running 10 s is a finding (unbounded work); -rss_limit_mb: so is 2 GB.
 # Leak detection stays on (ASan's default): a leak is a finding too.
+# The fuzzer's stderr goes to a file and its last 120 lines to ours after it ended, so that
+# whoever reads this script's output (ctest, scripts/fuzz.sh's count of executions) reads all
+# of them, also after a finding. (A process substitution, as before, could still be writing
+# when this script had exited.)
+errlog=$(mktemp)
+trap 'rm -rf "$tmp" "$errlog"' EXIT
+rc=0
 "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
-  -artifact_prefix="$artifacts/$name-" "$corpus" "${seeds[@]}" 2> >(tail -n 120 >&2)
+  -artifact_prefix="$artifacts/$name-" "$corpus" "${seeds[@]}" 2> "$errlog" || rc=$?
+tail -n 120 "$errlog" >&2
+exit $rc
