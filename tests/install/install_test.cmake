@@ -23,7 +23,8 @@ else()
   set(daemon_flag OFF)
 endif()
 # The consumers are built without optimisation (-O0, no debug information): they check what
-# is installed and how it links, not speed, and at -O3 their Eigen code cost a minute of CI.
+# is installed and how it links, not speed (GCC at -O3 spends most of its time optimising the
+# Eigen code they include; not measured on its own).
 run("consumer configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DWITH_DAEMON=${daemon_flag})
 run("consumer build" ${CMAKE_COMMAND} --build "${WORK_DIR}/build" --parallel 2)
