@@ -133,7 +133,13 @@ void Daemon::Impl::publish_loop() {
       const int n = sm_msg.encode(sbuf.data(), 0, int(sbuf.size()));
       if (n > 0) lcm_publish(lcm, dp.status_channel.c_str(), sbuf.data(), unsigned(n));
       if (publisher_stall > 0.0) {  // tests only: a publisher that cannot keep up
-        std::this_thread::sleep_for(std::chrono::duration<double>(publisher_stall));
+        // On the loop's clock (its ticks), not the wall's: on a loaded host the loop runs
+        // fewer ticks a second, and the stall must still outlast the queue. The wall cap
+        // keeps a stopped loop from holding the publisher for ever.
+        const long until_tick = ticks_obs.load(std::memory_order_relaxed) + long(publisher_stall / ec.dt);
+        const double wall_cap = mono_now() + 20.0 * publisher_stall;
+        while (ticks_obs.load(std::memory_order_relaxed) < until_tick && mono_now() < wall_cap && !stop.load(std::memory_order_relaxed))
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
         publisher_stall = 0.0;
       }
       if (sm_msg.shutting_down)

@@ -180,43 +180,43 @@ class DaemonHarness {
   }
   /// Waits until `pred` holds for a status received since the call (or the last one before
   /// it): every status is looked at, so a short-lived state is not missed when this thread
-  /// is slow to run. `timeout` (s) is multiplied by kLoadAllowance: on a loaded machine
-  /// everything takes longer, and a test must not fail for that.
-  static constexpr double kLoadAllowance = 3.0;
+  /// is slow to run. `timeout` (s) is on the loop's clock as well as the wall's: the wait
+  /// gives up only when `timeout * kLoadAllowance` s of wall have passed *and* the loop has
+  /// run `timeout / dt` ticks since the call. On a loaded machine the loop skips deadlines
+  /// and runs fewer ticks a second (CI saw 8 647 ticks in 15 s), so what takes the daemon
+  /// 3 s of its own time can take 6 s of wall; a test must not fail for that. A loop that
+  /// stopped ticking is given up on after kHardCap times the wall allowance.
+  static constexpr double kLoadAllowance = 3.0, kHardCap = 10.0;
   bool wait_status(const std::function<bool(const platform_status_t&)>& pred, double timeout = 10.0) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout * kLoadAllowance);
-    std::size_t next = 0;
-    {
-      std::lock_guard<std::mutex> g(mutex);
-      next = statuses.empty() ? 0 : statuses.size() - 1;
-    }
-    while (std::chrono::steady_clock::now() < until) {
-      {
-        std::lock_guard<std::mutex> g(mutex);
-        for (; next < statuses.size(); ++next)
-          if (pred(statuses[next])) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
+    return wait_for(statuses, pred, timeout);
   }
   /// Waits, like wait_status(), until `pred` holds for an actuator command received since the call.
   bool wait_command(const std::function<bool(const actuator_command_t&)>& pred, double timeout = 10.0) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout * kLoadAllowance);
+    return wait_for(actuators, pred, timeout);
+  }
+  template <class Message>
+  bool wait_for(const std::vector<Message>& received, const std::function<bool(const Message&)>& pred, double timeout) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto wall = start + std::chrono::duration<double>(timeout * kLoadAllowance);
+    const auto hard = start + std::chrono::duration<double>(timeout * kLoadAllowance * kHardCap);
+    const long ticks_needed = long(timeout / ec.dt);
+    const long tick0 = daemon ? daemon->ticks() : 0;
     std::size_t next = 0;
     {
       std::lock_guard<std::mutex> g(mutex);
-      next = actuators.empty() ? 0 : actuators.size() - 1;
+      next = received.empty() ? 0 : received.size() - 1;
     }
-    while (std::chrono::steady_clock::now() < until) {
+    for (;;) {
       {
         std::lock_guard<std::mutex> g(mutex);
-        for (; next < actuators.size(); ++next)
-          if (pred(actuators[next])) return true;
+        for (; next < received.size(); ++next)
+          if (pred(received[next])) return true;
       }
+      const auto now = std::chrono::steady_clock::now();
+      const bool loop_had_its_time = !daemon || daemon->ticks() - tick0 >= ticks_needed;
+      if (now >= hard || (now >= wall && loop_had_its_time)) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    return false;
   }
   bool wait_state(BaseState s, double timeout = 10.0) {
     return wait_status([s](const platform_status_t& m) { return m.state == std::int8_t(s); }, timeout);

@@ -58,8 +58,17 @@ TEST_CASE("daemon: input stops mid-run: washes to neutral, parks, never resumes 
   CHECK(h.last_status().state == int(St::FAULT));  // latched: no cueing by itself
   h.command(int(engine_command_t::ENGAGE));       // engage while in FAULT: refused
   REQUIRE(h.wait_status([](const St& s) { return s.commands_rejected >= 1; }));
-  h.command(int(engine_command_t::RESET));
+  // The FAULT parks the base by itself; RESET is accepted only once it is at park (a loaded
+  // host can take longer than the waits above to get there, so wait for it: CI did not).
+  REQUIRE(h.wait_command([&](const actuator_command_t& c) {
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(c.length_m[k] - h.dp.park_length) >= 1e-4 || std::abs(c.velocity_mps[k]) >= 1e-3) return false;  // MotionCore::at_park()
+    return true;
+  }, 6.0));
+  CHECK(h.last_status().state == int(St::FAULT));
+  const auto reset = h.command(int(engine_command_t::RESET));
   REQUIRE(h.wait_state(BaseState::Parked, 3.0));
+  CHECK(h.wait_ack(reset) == int(St::ACCEPTED));
   h.check_commands();
 }
 

@@ -41,7 +41,7 @@ struct DaemonRunOptions {
   bool quiet = false;         ///< no log lines
   bool realtime = true;       ///< ask for SCHED_FIFO and mlockall (DaemonParams::realtime_priority)
   std::FILE* log = nullptr;   ///< where the log lines go (null: stderr)
-  double test_publisher_stall = 0.0;  ///< s; tests only: the publisher stops this long once, after its first status
+  double test_publisher_stall = 0.0;  ///< s of the loop's ticks; tests only: the publisher stops this long once, after its first status
 };
 
 class Daemon {
