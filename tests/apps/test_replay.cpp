@@ -355,6 +355,8 @@ std::string drive(const char* name) { return "'" + (test::config_dir() / "drives
 
 TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1, its spikes held", "[replay][imu][slow]") {
   test::TempDir dir;
+  // Everything checked here is the command (upstream of the plant: the same to the bit with
+  // the plant on), so the plant is off; CVODE's replays are the Case 1/2 regression's.
   // Without the input conditioning (the state before it): the mid-drive start is a step of
   // about the legs' acceleration limit on tick 1, the spikes and the vibration reach the legs.
   std::string off = test::shipped_engine_text();
@@ -364,14 +366,14 @@ TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1,
   off = replaced(off, "force_spike_rate_mps3 = 400.0", "force_spike_rate_mps3 = 0.0");
   off = replaced(off, "rate_spike_rate_radps2 = 40.0", "rate_spike_rate_radps2 = 0.0");
   test::write_file(dir.path / "off.toml", off);
-  const Run before = motioncue_cli("replay --no-figures --quiet --config '" + (dir.path / "off.toml").string() +
+  const Run before = motioncue_cli("replay --no-figures --quiet --plant off --config '" + (dir.path / "off.toml").string() +
                                        "' --input " + drive("imu_city.csv") + " --out '" + (dir.path / "before").string() + "'",
                                    dir.path);
   INFO(before.err);
   REQUIRE(before.status == 0);
   const std::string jb = test::read_file(dir.path / "before" / "summary.json");
   // The shipped configuration.
-  const Run after = motioncue_cli("replay --no-figures --quiet --input " + drive("imu_city.csv") + " --out '" +
+  const Run after = motioncue_cli("replay --no-figures --quiet --plant off --input " + drive("imu_city.csv") + " --out '" +
                                       (dir.path / "after").string() + "'",
                                   dir.path);
   INFO(after.err);
@@ -410,7 +412,8 @@ TEST_CASE("replay: the shipped IMU-like city drive: no guard, no step on tick 1,
 
 TEST_CASE("replay: the IMU-like drive's clean version stays within 0.8 of the stroke", "[replay][imu][slow]") {
   test::TempDir dir;
-  const Run r = motioncue_cli("replay --no-figures --quiet --input " + drive("imu_city_clean.csv") + " --out '" +
+  // The commanded stroke (the plant off: upstream of it).
+  const Run r = motioncue_cli("replay --no-figures --quiet --plant off --input " + drive("imu_city_clean.csv") + " --out '" +
                                   (dir.path / "c").string() + "'",
                               dir.path);
   INFO(r.err);
