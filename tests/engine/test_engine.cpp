@@ -179,6 +179,39 @@ TEST_CASE("engine: deterministic to the bit", "[engine]") {
   CHECK(first_difference(c, c, 2) == 0);
 }
 
+TEST_CASE("engine: leg_forces = false (plant off) moves the platform to the bit as before, its forces held at rest",
+          "[engine]") {
+  EngineConfig a = shipped();
+  a.plant_enabled = false;
+  EngineConfig b = a;
+  b.leg_forces = false;
+  Engine ea(a), eb(b);
+  REQUIRE(eb.output().force == ea.output().force);  // the static forces, from reset()
+  const LegVector rest = eb.output().force;
+  const auto tc = test::thesis_case(1);
+  HalfCar car(a.vehicle.half_car, a.dt);
+  car.reset(tc.initial_speed);
+  const auto same = [](const auto& x, const auto& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0; };
+  double moved = 0.0;
+  long differing = 0;
+  for (int i = 1; i <= 6000; ++i) {
+    const VehicleState v = car.step(tc.a_x.value(i * a.dt), tc.yaw_rate.value(i * a.dt));
+    ea.step(v);
+    eb.step(v);
+    const EngineOutput &oa = ea.output(), &ob = eb.output();
+    differing += !same(oa.legs_command.length, ob.legs_command.length) || !same(oa.command.pose.R_BP, ob.command.pose.R_BP) ||
+                 !same(oa.command.pose.p_NoPo_B, ob.command.pose.p_NoPo_B) || oa.status.flags != ob.status.flags;
+    moved = std::max(moved, (oa.force - rest).cwiseAbs().maxCoeff());
+    REQUIRE(ob.force == rest);
+  }
+  CHECK(differing == 0);
+  CHECK(moved > 10.0);  // the forces do change in Case 1 (N): holding them is a real difference
+  // With the plant on, the plant needs the forces: computed whatever leg_forces says.
+  EngineConfig p = shipped();
+  p.leg_forces = false;
+  CHECK(first_difference(shipped(), p, 1) == 0);
+}
+
 TEST_CASE("engine: a bad sample is named and never reaches the legs", "[engine]") {
   EngineConfig c = shipped();
   Engine e(c);

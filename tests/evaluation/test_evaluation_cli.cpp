@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "motioncue/config/csv_table.hpp"
 #include "support/test_support.hpp"
@@ -26,19 +28,25 @@ CsvTable csv(const fs::path& file) {
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
-TEST_CASE("omct --short: both chains, ten tests, twelve frequencies, Bode plots, the cueing chain on its linear model",
+// Four of the ten tests (a rotation, the tilt-coordinated surge, heave, a cross-axis test):
+// the command, its files and both chains. All ten on the cueing chain against the linear
+// model are test_omct.cpp's ("OMCT: default tuning"); the whole chain of all ten is the full
+// OMCT's (docs/evaluation.md). All ten here cost 81 s of CI's suite, these four a third.
+const std::vector<std::string> kCliTests = {"pitch", "surge", "heave", "roll_to_sway"};
+
+TEST_CASE("omct --short --tests: both chains, twelve frequencies, Bode plots, the cueing chain on its linear model",
           "[omct][cli][slow]") {
   test::TempDir dir;
-  const Run r = motioncue_cli("omct --short --config " + q(test::config_dir() / "motioncue.toml") + " --out " +
-                                  q(dir.path / "omct"),
+  const Run r = motioncue_cli("omct --short --tests pitch,surge,heave,roll_to_sway --config " +
+                                  q(test::config_dir() / "motioncue.toml") + " --out " + q(dir.path / "omct"),
                               dir.path);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.out, Catch::Contains("report:") && Catch::Contains("pitch_to_surge"));
+  CHECK_THAT(r.out, Catch::Contains("report:") && Catch::Contains("roll_to_sway"));
   const CsvTable t = csv(dir.path / "omct" / "omct.csv");
   CHECK(t.header() == std::vector<std::string>{"test", "input", "output", "chain", "frequency_radps", "amplitude", "gain",
                                                "phase_deg", "limit_touched"});
-  REQUIRE(t.rows() == 10 * 2 * 12);
+  REQUIRE(t.rows() == kCliTests.size() * 2 * 12);
   const CsvTable m = csv(dir.path / "omct" / "omct_model.csv");
   // The model at the OMCT frequencies, by test.
   std::map<std::pair<std::string, long>, std::pair<double, double>> model;
@@ -77,7 +85,8 @@ TEST_CASE("omct --short: both chains, ten tests, twelve frequencies, Bode plots,
       }
     }
   }
-  CHECK(rows_per_test.size() == 10);
+  CHECK(rows_per_test.size() == kCliTests.size());
+  for (const std::string& name : kCliTests) CHECK(rows_per_test.count(name) == 1);  // the ones asked for, no other
   for (const auto& [name, n] : rows_per_test) {
     INFO(name);
     CHECK(n == 24);

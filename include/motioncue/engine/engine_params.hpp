@@ -57,6 +57,11 @@ struct EngineParams {
   /// true: the hydraulic plant runs (a digital twin: actual lengths from the plant);
   /// false: commanded lengths and feedforward forces only (a real motion base).
   bool plant_enabled = true;
+  /// false, with the plant off: no inverse dynamics each tick, EngineOutput::force stays the
+  /// platform's static forces at rest (set by reset()). For analyses of the motion alone
+  /// (the OMCT's cueing chain sets it: a third of a plant-off tick); not a TOML key. The
+  /// plant needs the forces, so with the plant on they are computed whatever this says.
+  bool leg_forces = true;
 
   /// The hydraulic parameters the plant integrates.
   const HydraulicParams& plant_hydraulics() const noexcept { return twin_hydraulics ? *twin_hydraulics : hydraulics; }

@@ -280,7 +280,9 @@ void Engine::Impl::finish_tick() noexcept {
   commanded_motion();
 
   // Inverse dynamics at the command.
-  if (inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_)) {
+  if (!config_.leg_forces && !plant_) {
+    // the motion alone (EngineParams::leg_forces): the static forces of reset() held
+  } else if (inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_)) {
     out_.force = id_result_.force;
   } else {
     raise(out_.status, EngineCode::DynamicsSingular, kEngineDynamicsSingular);  // forces held

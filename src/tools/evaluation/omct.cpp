@@ -215,6 +215,7 @@ void OmctOptions::validate() const {
 EngineConfig omct_engine_config(const EngineConfig& config) {
   EngineConfig c = config;
   c.vehicle.p_VoH_V.setZero();  // the OMCT's input is defined at the driver's head
+  c.leg_forces = false;          // it measures motion; the plant, when on, still gets its forces
   return c;
 }
 
