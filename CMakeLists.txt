@@ -114,6 +114,18 @@ target_compile_options(motioncue_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>
   $<$<AND:$<BOOL:${MOTIONCUE_WARNINGS_AS_ERRORS}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>)
 
+# -O1 instead of -O3 for a target whose own files need no speed (the unit-test programs, the
+# daemon's, motioncuectl's and the bridges' command-line glue): in an optimised GCC build most
+# of their compile time is GCC optimising Catch2's expanded assertions, CLI11's header-only
+# parser and the Eigen code they include, while what they run is in the libraries (-O3, as
+# shipped). -O1 changes no result: x86-64 without -march has no FMA to contract into, and GCC
+# reassociates nothing without -ffast-math. Not in a sanitizer tree (-O1 everywhere already).
+function(motioncue_light_optimisation target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT MOTIONCUE_SANITIZE)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  endif()
+endfunction()
+
 # ---- the layers (docs/architecture.md): core -> config -> tools, daemon -> apps ----------
 # core:   the pipeline's stages and the Engine on plain parameter structs (header-only Eigen
 #         kinematics and dynamics; the CVODE plant); no file formats, no I/O.

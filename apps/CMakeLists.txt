@@ -14,27 +14,21 @@ install(TARGETS motioncue_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(motioncue_example_vendor_loop example/vendor_loop.cpp)
 target_link_libraries(motioncue_example_vendor_loop PRIVATE motioncue::motioncue motioncue_warnings)
 
-# The daemon's, motioncuectl's and the bridges' own code is command-line glue (all they run is
-# in the libraries, at -O3): compiled at -O1 in an optimised build, where most of their time was
-# GCC optimising CLI11's header-only parser (22 s of one file at -O3, 14 s at -O1). The
-# motioncue command keeps -O3: its ik, fk and dynamics commands run the header-only
-# kinematics in its own files.
-function(motioncue_glue_optimisation target)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT MOTIONCUE_SANITIZE)
-    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
-  endif()
-endfunction()
+# The daemon's, motioncuectl's and the bridges' own code is command-line glue, compiled at -O1
+# (motioncue_light_optimisation; CLI11 at -O3 was 22 s of motioncuectl's 26). The motioncue
+# command keeps -O3: its ik, fk and dynamics commands run the header-only kinematics in its
+# own files.
 
 # motioncued: the headless daemon.
 add_executable(motioncued motioncued/main.cpp motioncued/latency_test.cpp)
 target_link_libraries(motioncued PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
-motioncue_glue_optimisation(motioncued)
+motioncue_light_optimisation(motioncued)
 install(TARGETS motioncued RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # motioncuectl: the operator's engage | park | reset | status, acknowledged.
 add_executable(motioncuectl motioncuectl/main.cpp)
 target_link_libraries(motioncuectl PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
-motioncue_glue_optimisation(motioncuectl)
+motioncue_light_optimisation(motioncuectl)
 install(TARGETS motioncuectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The simulator bridges (docs/integrations.md): one command per source.
@@ -42,6 +36,6 @@ foreach(_b beamng lfs generic)
   add_executable(motioncue_bridge_${_b} bridges/${_b}_main.cpp)
   set_target_properties(motioncue_bridge_${_b} PROPERTIES OUTPUT_NAME motioncue-bridge-${_b})
   target_link_libraries(motioncue_bridge_${_b} PRIVATE motioncue_bridges CLI11::CLI11 motioncue_warnings)
-  motioncue_glue_optimisation(motioncue_bridge_${_b})
+  motioncue_light_optimisation(motioncue_bridge_${_b})
   install(TARGETS motioncue_bridge_${_b} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -27,18 +27,10 @@ target_compile_definitions(motioncue_test_support PUBLIC
 add_library(motioncue_servo_support STATIC servo/reference_trajectories.cpp servo/closed_loop.cpp)
 target_link_libraries(motioncue_servo_support PUBLIC motioncue_test_support)
 
-# The unit-test programs are compiled at -O1 in an optimised build: GCC at -O3 spends most of
-# their compile time optimising Catch2's expanded assertions and the Eigen code they include
-# (motioncue_tests' first batch: 82 s at -O3, 60 s at -O1), while what they run is mostly the
-# libraries (built at -O3, as shipped). -O1 changes no result: x86-64 without -march has no FMA
-# to contract into, and GCC reassociates nothing without -ffast-math. Not for the benchmarks,
-# the allocation tests (they check the Release code paths) or the support libraries the
-# benchmarks share.
-function(motioncue_test_optimisation target)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT MOTIONCUE_SANITIZE)
-    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
-  endif()
-endfunction()
+# The unit-test programs are compiled at -O1 in an optimised build (motioncue_light_optimisation,
+# the top-level CMakeLists.txt; motioncue_tests' first batch: 82 s at -O3, 60 s at -O1). Not the
+# benchmarks, the allocation tests (they check the Release code paths) or the support
+# libraries the benchmarks share.
 
 if(MOTIONCUE_BUILD_TESTS)
   add_executable(motioncue_tests
@@ -70,7 +62,7 @@ if(MOTIONCUE_BUILD_TESTS)
     tools/test_gnuplot.cpp
   )
   target_link_libraries(motioncue_tests PRIVATE motioncue_test_support)
-  motioncue_test_optimisation(motioncue_tests)
+  motioncue_light_optimisation(motioncue_tests)
   catch_discover_tests(motioncue_tests ${_catch_spec})
 
   # Hydraulic plant and leg servo (issue 4).
@@ -85,14 +77,14 @@ if(MOTIONCUE_BUILD_TESTS)
     servo/test_tracking.cpp
   )
   target_link_libraries(motioncue_hydraulics_tests PRIVATE motioncue_servo_support)
-  motioncue_test_optimisation(motioncue_hydraulics_tests)
+  motioncue_light_optimisation(motioncue_hydraulics_tests)
   catch_discover_tests(motioncue_hydraulics_tests ${_catch_spec})
 
   # Objective cueing evaluation: OMCT and perception error (issue 7).
   add_executable(motioncue_evaluation_tests evaluation/test_omct.cpp evaluation/test_perception_error.cpp
     evaluation/test_tunings.cpp)
   target_link_libraries(motioncue_evaluation_tests PRIVATE motioncue_test_support)
-  motioncue_test_optimisation(motioncue_evaluation_tests)
+  motioncue_light_optimisation(motioncue_evaluation_tests)
   catch_discover_tests(motioncue_evaluation_tests ${_catch_spec})
 
   # The daemon (issue 6): state machine, hand-offs, motion core, in-process over memq://.
@@ -102,13 +94,13 @@ if(MOTIONCUE_BUILD_TESTS)
       daemon/test_motion_core.cpp daemon/test_daemon_memq.cpp daemon/test_service_notify.cpp daemon/test_lcm_log.cpp
       daemon/test_lcm_log_stream.cpp)
     target_link_libraries(motioncue_daemon_tests PRIVATE motioncue_test_support motioncue_daemon)
-    motioncue_test_optimisation(motioncue_daemon_tests)
+    motioncue_light_optimisation(motioncue_daemon_tests)
     catch_discover_tests(motioncue_daemon_tests TEST_PREFIX "daemon: " ${_catch_spec})
     # The simulator bridges (issue 18): golden packets from the public protocol descriptions,
     # the generic mappings, the runner's counters, and end to end into the daemon.
     add_executable(motioncue_bridge_tests bridges/test_bridges.cpp bridges/test_bridge_daemon.cpp)
     target_link_libraries(motioncue_bridge_tests PRIVATE motioncue_test_support motioncue_bridges)
-    motioncue_test_optimisation(motioncue_bridge_tests)
+    motioncue_light_optimisation(motioncue_bridge_tests)
     catch_discover_tests(motioncue_bridge_tests TEST_PREFIX "bridge_" ${_catch_spec})
     # The three commands as a user runs them (dry runs, exit codes, SIGTERM, UDP on lo).
     add_test(NAME bridge_commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/bridge_cli.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -169,7 +161,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_link_libraries(motioncue_cli_tests PRIVATE motioncue_test_support)
     target_compile_definitions(motioncue_cli_tests PRIVATE MOTIONCUE_CLI="$<TARGET_FILE:motioncue_cli>")
     add_dependencies(motioncue_cli_tests motioncue_cli motioncue_config_copy)
-    motioncue_test_optimisation(motioncue_cli_tests)
+    motioncue_light_optimisation(motioncue_cli_tests)
     catch_discover_tests(motioncue_cli_tests ${_catch_spec})
 
     # The refactoring guard: Cases 1 and 2, plant on and off, byte-identical time series and
@@ -186,7 +178,7 @@ if(MOTIONCUE_BUILD_TESTS)
     target_link_libraries(motioncue_evaluation_cli_tests PRIVATE motioncue_test_support)
     target_compile_definitions(motioncue_evaluation_cli_tests PRIVATE MOTIONCUE_CLI="$<TARGET_FILE:motioncue_cli>")
     add_dependencies(motioncue_evaluation_cli_tests motioncue_cli motioncue_config_copy)
-    motioncue_test_optimisation(motioncue_evaluation_cli_tests)
+    motioncue_light_optimisation(motioncue_evaluation_cli_tests)
     catch_discover_tests(motioncue_evaluation_cli_tests ${_catch_spec})
   endif()
 endif()

@@ -38,7 +38,7 @@ void MotionCore::start_at(const LegVector& lengths) noexcept {
 
 bool MotionCore::at_park() const noexcept {
   const LegState& c = engine_.output().legs_command;
-  return (c.length - park_).cwiseAbs().maxCoeff() < 1e-4 && c.velocity.cwiseAbs().maxCoeff() < 1e-3;
+  return (c.length - park_).cwiseAbs().maxCoeff() < kAtParkLength && c.velocity.cwiseAbs().maxCoeff() < kAtParkVelocity;
 }
 
 void MotionCore::start_ramp(const LegVector& to, double duration) noexcept {

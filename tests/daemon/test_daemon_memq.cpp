@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "daemon/daemon_harness.hpp"
+#include "motioncue/daemon/motion_core.hpp"
 
 using namespace motioncue;
 using test::DaemonHarness;
@@ -62,7 +63,9 @@ TEST_CASE("daemon: input stops mid-run: washes to neutral, parks, never resumes 
   // host can take longer than the waits above to get there, so wait for it: CI did not).
   REQUIRE(h.wait_command([&](const actuator_command_t& c) {
     for (int k = 0; k < 6; ++k)
-      if (std::abs(c.length_m[k] - h.dp.park_length) >= 1e-4 || std::abs(c.velocity_mps[k]) >= 1e-3) return false;  // MotionCore::at_park()
+      if (std::abs(c.length_m[k] - h.dp.park_length) >= MotionCore::kAtParkLength ||
+          std::abs(c.velocity_mps[k]) >= MotionCore::kAtParkVelocity)
+        return false;
     return true;
   }, 6.0));
   CHECK(h.last_status().state == int(St::FAULT));

@@ -56,6 +56,10 @@ CaseRun run_case(const EngineConfig& c, int which) {
   }
   return r;
 }
+// The two Eigen objects are equal to the bit.
+template <class A, class B>
+bool same(const A& x, const B& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0; }
+
 // Runs two engines in lock step over 3 s of thesis Case `which`; returns the first tick at
 // which their leg lengths, load pressures, forces or actual attitudes differ in any bit (0: none).
 int first_difference(const EngineConfig& ca, const EngineConfig& cb, int which) {
@@ -63,7 +67,6 @@ int first_difference(const EngineConfig& ca, const EngineConfig& cb, int which) 
   const auto tc = test::thesis_case(which);
   HalfCar car(ca.vehicle.half_car, ca.dt);
   car.reset(tc.initial_speed);
-  const auto same = [](const auto& x, const auto& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0; };
   for (int i = 1; i <= 3000; ++i) {
     const VehicleState v = car.step(tc.a_x.value(i * ca.dt), tc.yaw_rate.value(i * ca.dt));
     a.step(v);
@@ -191,7 +194,6 @@ TEST_CASE("engine: leg_forces = false (plant off) moves the platform to the bit 
   const auto tc = test::thesis_case(1);
   HalfCar car(a.vehicle.half_car, a.dt);
   car.reset(tc.initial_speed);
-  const auto same = [](const auto& x, const auto& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0; };
   double moved = 0.0;
   long differing = 0;
   for (int i = 1; i <= 6000; ++i) {

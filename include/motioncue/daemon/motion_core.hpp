@@ -40,8 +40,11 @@ class MotionCore {
 
   /// The current ramp (ENGAGING, PARKING, FAULT) has reached its end at rest.
   bool ramp_done() const noexcept { return ramp_done_; }
-  /// At rest at the park position.
+  /// At rest at the park position: every commanded leg within kAtParkLength of its park
+  /// length and slower than kAtParkVelocity.
   bool at_park() const noexcept;
+  static constexpr double kAtParkLength = 1e-4;    ///< m
+  static constexpr double kAtParkVelocity = 1e-3;  ///< m/s
   const LegVector& park_lengths() const noexcept { return park_; }
   const Engine& engine() const noexcept { return engine_; }
   Engine& engine() noexcept { return engine_; }

@@ -279,13 +279,13 @@ void Engine::Impl::finish_tick() noexcept {
                                 (lim.leg_length_max - out_.legs_command.length.array()).minCoeff());
   commanded_motion();
 
-  // Inverse dynamics at the command.
-  if (!config_.leg_forces && !plant_) {
-    // the motion alone (EngineParams::leg_forces): the static forces of reset() held
-  } else if (inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_)) {
-    out_.force = id_result_.force;
-  } else {
-    raise(out_.status, EngineCode::DynamicsSingular, kEngineDynamicsSingular);  // forces held
+  // Inverse dynamics at the command (not for the motion alone: EngineParams::leg_forces,
+  // the static forces of reset() held; the plant always needs them).
+  if (config_.leg_forces || plant_) {
+    if (inverse_dynamics(model_, out_.command, ExternalWrench{}, id_data_, id_result_))
+      out_.force = id_result_.force;
+    else
+      raise(out_.status, EngineCode::DynamicsSingular, kEngineDynamicsSingular);  // forces held
   }
 
   if (plant_) {
