@@ -42,10 +42,12 @@ def main():
     p.add_argument("--plant", choices=["on", "off"])
     p.add_argument("--motioncue", default=sweep.DEFAULT_MOTIONCUE)
     p.add_argument("--tunings-per-task", type=int, default=1)
+    p.add_argument("--runner", choices=["module", "process"], default="module",
+                   help="the sweep's: replays in the workers' processes (module) or a motioncue replay per task")
     a = p.parse_args()
     base = ov.BaseConfig.load(a.config)
     drives = [sweep.Drive.of("scenario", str(HERE / d)) for d in sweep.SHIPPED_DRIVES]
-    o = sweep.Options(motioncue=a.motioncue, plant=a.plant)
+    o = sweep.Options(motioncue=a.motioncue, plant=a.plant, runner=a.runner)
     t0 = time.perf_counter()
     client, cluster = sweep.make_client(workers=a.workers)
     startup = time.perf_counter() - t0
@@ -83,7 +85,7 @@ def main():
     md, mr = statistics.median(dask_s), statistics.median(replay_s)
     line = (f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC: {n_runs} runs "
             f"({a.tunings} tunings x {len(drives)} shipped drives, plant {a.plant or 'as configured'}), "
-            f"{a.workers} workers, {a.repeats} repeats, {a.tunings_per_task} tuning(s) per task: LocalCluster median {md:.2f} s ({n_runs / md:.2f} runs/s; "
+            f"{a.workers} workers, {a.repeats} repeats, {a.tunings_per_task} tuning(s) per task, runner {a.runner}: LocalCluster median {md:.2f} s ({n_runs / md:.2f} runs/s; "
             f"all {', '.join(f'{x:.2f}' for x in dask_s)}), replay --jobs {a.workers} median {mr:.2f} s "
             f"({n_runs / mr:.2f} runs/s; all {', '.join(f'{x:.2f}' for x in replay_s)}): "
             f"throughput ratio {mr / md:.2f}x; cluster start-up {startup:.1f} s (not in the timing)")

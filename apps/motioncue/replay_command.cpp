@@ -35,27 +35,9 @@ struct ReplayArgs {
 
 report::ReplayInput input_for(const std::string& kind, const std::string& path, const EngineConfig& c,
                               const DriveLimits& limits) {
-  report::ReplayInput in;
-  in.source = path;
-  in.name = fs::path(path).stem().string();
-  if (in.name.empty() || in.name.front() == '.')  // the stem names the report folder
-    throw ConfigError(path, 0, "", "the file's name \"" + in.name + "\" cannot name a report folder; rename the file");
-  // Streamed: the scenario's half-car runs and the CSV is read as the ticks need them. The
-  // file's header and first rows are checked here, before anything runs.
-  if (kind == "scenario") {
-    const Scenario s = load_scenario(path, c.dt, limits);
-    in.name = s.name;
-    const HalfCarParams car = c.vehicle.half_car;
-    const double dt = c.dt;
-    in.open = [s, car, dt] { return std::make_unique<ScenarioStates>(s, car, dt); };
-  } else {
-    const double dt = c.dt;
-    const VehicleCsvOptions options{c.washout.gravity, c.input.max_sample_gap, limits};
-    std::vector<std::string> warnings;
-    VehicleCsvReader check(path, dt, options, &warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "motioncue: warning: %s\n", w.c_str());
-    in.open = [path, dt, options] { return std::make_unique<VehicleCsvReader>(path, dt, options); };
-  }
+  std::vector<std::string> warnings;
+  report::ReplayInput in = report::replay_input(kind, path, c, limits, &warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "motioncue: warning: %s\n", w.c_str());
   return in;
 }
 

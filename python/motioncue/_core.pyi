@@ -174,6 +174,21 @@ def run_drive(
     """A whole drive in one C++ call, one sample per tick: a_mps2, w_radps, dw_radps2 (N, 3);
     roll_rad, pitch_rad, speed_mps, time_s (N,). The time series keeps every decimate-th tick."""
 
+def replay(
+    config: EngineConfig,
+    kind: str,
+    path: _Path,
+    out_dir: _Path,
+    *,
+    decimate: int = 1,
+    figures: bool = False,
+) -> List[str]:
+    """`motioncue replay` of one drive in this process (the GIL released): kind "scenario"
+    (a scenario TOML) or "input" (a vehicle CSV). Writes the report (summary.json,
+    timeseries.csv every decimate-th tick, the PNG figures when asked) into out_dir, only when
+    the run succeeds: the CLI's library call, the same summary to the bit. Returns the CSV
+    reader's warnings; raises ConfigError naming file, line and key."""
+
 def omct_tests() -> List[str]: ...
 def omct(
     config: EngineConfig, *, tests: Optional[List[str]] = None, short: bool = False, jobs: int = 0

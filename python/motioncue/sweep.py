@@ -115,6 +115,12 @@ class Options:
     plant: str | None = None          # "on" / "off": override the configurations'
     decimate: int = DEFAULT_DECIMATE
     retries: int = 2                  # extra attempts of a run whose replay was killed or whose worker died
+    # "module": each run is motioncue.replay() in the worker's own process (the CLI's library
+    # call, the GIL released: no process start per task); "process": `motioncue replay` of the
+    # program `motioncue` (another build, or a worker without this package's native module).
+    runner: str = "module"
+    # Tests only: a flag file; the first module-runner task that removes it kills its worker.
+    test_kill_once: str | None = None
 
 
 def run_id(t: ov.Tuning, d: Drive, o: Options) -> str:
@@ -317,6 +323,29 @@ def read_summaries(out: pathlib.Path, engines: Sequence[pathlib.Path], drives: S
     return result
 
 
+def _replay_in_process(engines: Sequence[pathlib.Path], drives: Sequence[Drive], out: pathlib.Path, o: Options) -> None:
+    """What `motioncue replay --config E... --scenario/--input D... --plant P --decimate N
+    --no-figures` does, in this process: the same library calls (configuration loader, drive
+    reader, run_replay), so the same summary.json to the bit."""
+    import motioncue
+    if o.test_kill_once:
+        try:
+            os.remove(o.test_kill_once)
+        except FileNotFoundError:
+            pass
+        else:
+            os.kill(os.getpid(), 9)
+    for k, e in enumerate(engines):
+        try:
+            config = motioncue.load_engine_config(str(e), plant=o.plant)
+            for d in drives:
+                motioncue.replay(config, d.kind, d.abspath, str(out / f"t{k}" / d.stem), decimate=o.decimate)
+        except motioncue.ConfigError as err:
+            raise ReplayFailed(f"motioncue.replay: {err}", retryable=False) from None
+        except Exception as err:  # the run's own failure (a C++ exception): not the worker's
+            raise ReplayFailed(f"motioncue.replay: {type(err).__name__}: {err}", retryable=False) from None
+
+
 def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Options,
                 keep: Sequence[str] | None = None) -> dict:
     """Replays tunings on drives (one `motioncue replay`, one engine at a time) in a private
@@ -325,10 +354,15 @@ def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Option
     with tempfile.TemporaryDirectory(prefix="motioncue-sweep-") as tmp:
         engines = [ov.write_tuning(t, pathlib.Path(tmp) / f"t{k}") for k, t in enumerate(tunings)]
         out = pathlib.Path(tmp) / "report"
-        r = subprocess.run(replay_command(o.motioncue, engines, drives, out, o), capture_output=True, text=True)
-        if r.returncode != 0:
-            why = f"killed by signal {-r.returncode}" if r.returncode < 0 else f"exit {r.returncode}"
-            raise ReplayFailed(f"motioncue replay {why}: {r.stderr.strip()[-2000:]}", retryable=r.returncode < 0)
+        if o.runner == "module":
+            _replay_in_process(engines, drives, out, o)
+        elif o.runner == "process":
+            r = subprocess.run(replay_command(o.motioncue, engines, drives, out, o), capture_output=True, text=True)
+            if r.returncode != 0:
+                why = f"killed by signal {-r.returncode}" if r.returncode < 0 else f"exit {r.returncode}"
+                raise ReplayFailed(f"motioncue replay {why}: {r.stderr.strip()[-2000:]}", retryable=r.returncode < 0)
+        else:
+            raise ReplayFailed(f"runner {o.runner!r}: must be 'module' or 'process'", retryable=False)
         summaries = read_summaries(out, engines, drives)
         for k, dest in enumerate(keep or []):
             dest = pathlib.Path(dest)
@@ -789,7 +823,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", required=True, help="the sweep's folder (its table: a restart skips the runs in it)")
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--motioncue", default=DEFAULT_MOTIONCUE, help="the motioncue program (same path on every worker)")
+    p.add_argument("--motioncue", help="the motioncue program (same path on every worker; implies --runner process; "
+                                       "default build/bin/motioncue, which checks the tunings)")
+    p.add_argument("--runner", choices=["module", "process"],
+                   help="module: each run in the Dask worker's process through the native module (the default); "
+                        "process: `motioncue replay` per task (the default with --motioncue)")
     p.add_argument("--decimate", type=int, default=DEFAULT_DECIMATE, help="replay --decimate (the time series is not kept)")
     p.add_argument("--retries", type=int, default=2, help="extra attempts of a run whose worker died or replay was killed")
     p.add_argument("--tunings-per-task", type=int, default=1,
@@ -808,7 +846,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         drives = [Drive.of("scenario", s) for s in a.scenario] + [Drive.of("input", s) for s in a.input]
         if not drives:
             drives = [Drive.of("scenario", str(HERE / s)) for s in SHIPPED_DRIVES]
-        o = Options(motioncue=a.motioncue, plant=a.plant, decimate=a.decimate, retries=a.retries)
+        o = Options(motioncue=a.motioncue or DEFAULT_MOTIONCUE, plant=a.plant, decimate=a.decimate, retries=a.retries,
+                    runner=a.runner or ("process" if a.motioncue else "module"))
         if a.check:
             runs = plan(tunings, drives, o)
             validate(tunings, o.motioncue)

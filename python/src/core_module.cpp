@@ -489,6 +489,32 @@ PYBIND11_MODULE(_core, m) {
         "(N, 3), the rest optional as in Engine.step. Returns the time series as arrays and the summary.");
 
   m.def(
+      "replay",
+      [](const EngineConfig& c, const std::string& kind, const std::string& path, const fs::path& out_dir,
+         int decimate, bool figures) {
+        if (decimate < 1 || decimate > 1000000)
+          throw ConfigError("", 0, "decimate", "is " + std::to_string(decimate) + "; must be 1 to 1000000");
+        std::vector<std::string> warnings;
+        const report::ReplayInput in = report::replay_input(kind, path, c, DriveLimits{}, &warnings);
+        report::ReplayOptions o;
+        o.out_dir = out_dir;
+        o.decimate = decimate;
+        o.figures = figures;
+        o.progress = false;
+        {
+          py::gil_scoped_release nogil;  // a whole drive in C++: other Python threads (a Dask worker's) run
+          report::run_replay(c, in, o);
+        }
+        return warnings;
+      },
+      py::arg("config"), py::arg("kind"), py::arg("path"), py::arg("out_dir"), py::kw_only(), py::arg("decimate") = 1,
+      py::arg("figures") = false,
+      "`motioncue replay` of one drive in this process: kind 'scenario' (a scenario TOML) or 'input' (a vehicle "
+      "CSV); writes the report (summary.json, timeseries.csv every decimate-th tick, the figures when asked) into "
+      "out_dir, created when missing, only when the run succeeds. The same library call as the CLI's, so the "
+      "same summary to the bit. Returns the CSV reader's warnings. Raises ConfigError naming file, line and key.");
+
+  m.def(
       "omct_tests", [] {
         std::vector<std::string> n;
         for (const auto& t : omct_tests()) n.push_back(t.name);

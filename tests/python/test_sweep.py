@@ -164,6 +164,13 @@ def test_table_equals_single_process_replays_bit_for_bit(motioncue, client, tmp_
     again = sweep.sweep(tunings, drives, tmp_path / "s2", o, client=client, tunings_per_task=2)
     assert again.ran == 4
     assert (tmp_path / "s2" / "runs.csv").read_text() == (tmp_path / "s" / "runs.csv").read_text()
+    # the other runner (a `motioncue replay` process per task instead of the worker's own
+    # process): the same table, to the character
+    assert o.runner == "module"
+    proc = sweep.sweep(tunings, drives, tmp_path / "s3", sweep.Options(motioncue=motioncue, plant="off", runner="process"),
+                       client=client)
+    assert proc.ran == 4
+    assert (tmp_path / "s3" / "runs.csv").read_text() == (tmp_path / "s" / "runs.csv").read_text()
     # the per-tuning table and the plot
     with open(tmp_path / "s" / "tunings.csv", newline="") as f:
         t = list(csv.DictReader(f))
@@ -200,7 +207,7 @@ def test_restart_skips_the_runs_in_the_table(motioncue, client, tmp_path):
 
 
 def test_a_dying_worker_is_retried_and_reported(motioncue, client, tmp_path):
-    # the replay's wrapper kills its parent, the Dask worker, the first time it runs a replay
+    # runner "process": the replay's wrapper kills its parent, the Dask worker, the first time it runs a replay
     flag = tmp_path / "kill-once"
     flag.write_text("")
     wrapper = tmp_path / "motioncue"
@@ -212,7 +219,7 @@ exec "{motioncue}" "$@"
     base = ov.BaseConfig.load(AGGRESSIVE)
     tunings = [ov.tuning(base, [f"cueing:translational.y.gain={g}"]) for g in (0.2, 0.3, 0.4)]
     drives = [sweep.Drive.of("scenario", DRIVES[0])]
-    out = sweep.sweep(tunings, drives, tmp_path / "s", sweep.Options(motioncue=str(wrapper), plant="off"),
+    out = sweep.sweep(tunings, drives, tmp_path / "s", sweep.Options(motioncue=str(wrapper), plant="off", runner="process"),
                       client=client)
     assert not flag.exists()
     assert out.ran == 3 and not out.failed
@@ -223,3 +230,37 @@ exec "{motioncue}" "$@"
     ok = sweep.sweep(tunings, drives, tmp_path / "t", sweep.Options(motioncue=motioncue, plant="off"), client=client)
     assert (tmp_path / "s" / "runs.csv").read_text() == (tmp_path / "t" / "runs.csv").read_text()
     assert not ok.worker_deaths
+
+
+def test_a_worker_dying_in_its_own_replay_is_retried_and_reported(motioncue, client, tmp_path):
+    # runner "module" (the default): the replay runs in the worker's process, which the first
+    # task kills (as a crash in the engine would)
+    flag = tmp_path / "kill-once"
+    flag.write_text("")
+    base = ov.BaseConfig.load(AGGRESSIVE)
+    tunings = [ov.tuning(base, [f"cueing:translational.y.gain={g}"]) for g in (0.2, 0.3, 0.4)]
+    drives = [sweep.Drive.of("scenario", DRIVES[0])]
+    o = sweep.Options(motioncue=motioncue, plant="off", test_kill_once=str(flag))
+    assert o.runner == "module"
+    out = sweep.sweep(tunings, drives, tmp_path / "s", o, client=client)
+    assert not flag.exists()
+    assert out.ran == 3 and not out.failed
+    assert 1 <= len(out.worker_deaths) <= 2 and all("worker it was running or queued on died" in d
+                                                    for d in out.worker_deaths)
+    ok = sweep.sweep(tunings, drives, tmp_path / "t", sweep.Options(motioncue=motioncue, plant="off"), client=client)
+    assert (tmp_path / "s" / "runs.csv").read_text() == (tmp_path / "t" / "runs.csv").read_text()
+    assert not ok.worker_deaths
+
+
+def test_a_bad_drive_fails_its_runs_naming_the_file_and_line(motioncue, client, tmp_path):
+    # runner "module": the C++ reader's ConfigError is the run's failure (not retried), with
+    # its file and line; the other drive's runs go on
+    bad = tmp_path / "bad_drive.csv"
+    bad.write_text("time_s,fx_mps2,fy_mps2,fz_mps2,wx_radps,wy_radps,wz_radps\n0,0,0,9.81,0,0,0\n0.01,zero,0,9.81,0,0,0\n")
+    base = ov.BaseConfig.load(AGGRESSIVE)
+    drives = [sweep.Drive.of("input", str(bad))]
+    out = sweep.sweep([ov.tuning(base, [])], drives, tmp_path / "s", sweep.Options(motioncue=motioncue, plant="off"),
+                      client=client)
+    assert out.ran == 0 and len(out.failed) == 1 and not out.retried
+    why = out.failed[0][1]
+    assert "bad_drive.csv:3:" in why and "zero" in why, why

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/config/drive_limits.hpp"
 #include "motioncue/config/engine_config.hpp"
 #include "motioncue/engine/engine.hpp"
 #include "motioncue/perception/perception_error.hpp"
@@ -102,6 +103,14 @@ class ReplayScorer {
 /// future through a look-ahead window of the stream (constant memory). Returns the ticks run.
 long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& source,
                const std::function<void(const EngineOutput&, double)>& on_tick);
+
+/// The drive of `motioncue replay --scenario PATH` (kind "scenario") or `--input PATH` (kind
+/// "input": a vehicle CSV), streamed, sampled at the configuration's tick: the file's header and
+/// first rows are checked here, before anything runs (ConfigError naming file and line). The
+/// CSV reader's warnings go to `warnings` when given. The CLI and the Python package's
+/// in-process replay (python -m motioncue.sweep) both build their drives here.
+ReplayInput replay_input(const std::string& kind, const std::string& path, const EngineConfig& config,
+                         const DriveLimits& limits = {}, std::vector<std::string>* warnings = nullptr);
 
 /// Runs `input` through a fresh engine built from `config` and writes the report into
 /// options.out_dir (created if needed). Returns the summary.

@@ -1,3 +1,5 @@
+#include "motioncue/config/scenario_config.hpp"
+#include "motioncue/config/vehicle_csv.hpp"
 #include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/hydraulics/capacity_monitor.hpp"
 #include "motioncue/param_error.hpp"
@@ -323,6 +325,31 @@ long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& s
   }
   if (preview) mpc->set_preview({});
   return tick;
+}
+
+ReplayInput replay_input(const std::string& kind, const std::string& path, const EngineConfig& c,
+                         const DriveLimits& limits, std::vector<std::string>* warnings) {
+  ReplayInput in;
+  in.source = path;
+  in.name = fs::path(path).stem().string();
+  if (in.name.empty() || in.name.front() == '.')  // the stem names the report folder
+    throw ConfigError(path, 0, "", "the file's name \"" + in.name + "\" cannot name a report folder; rename the file");
+  const double dt = c.dt;
+  if (kind == "scenario") {
+    const Scenario s = load_scenario(path, dt, limits);
+    in.name = s.name;
+    const HalfCarParams car = c.vehicle.half_car;
+    in.open = [s, car, dt] { return std::make_unique<ScenarioStates>(s, car, dt); };
+  } else if (kind == "input") {
+    const VehicleCsvOptions options{c.washout.gravity, c.input.max_sample_gap, limits};
+    std::vector<std::string> w;
+    VehicleCsvReader check(path, dt, options, &w);
+    if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
+    in.open = [path, dt, options] { return std::make_unique<VehicleCsvReader>(path, dt, options); };
+  } else {
+    throw ConfigError(path, 0, "", "drive kind \"" + kind + "\" is neither \"scenario\" (a scenario TOML) nor \"input\" (a vehicle CSV)");
+  }
+  return in;
 }
 
 ReplaySummary run_replay(const EngineConfig& config, const ReplayInput& input, const ReplayOptions& options) {
