@@ -601,7 +601,16 @@ def make_client(scheduler: str | None = None, workers: int | None = None):
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
-    return Client(cluster), cluster
+    client = Client(cluster)
+    try:  # the native module (and NumPy) loaded now, not by each worker's first task
+        client.run(_import_native_module)
+    except Exception:
+        pass
+    return client, cluster
+
+
+def _import_native_module() -> None:
+    import motioncue  # noqa: F401
 
 
 def _suspicious_counts(client, keys: Sequence[str]) -> dict[str, int]:

@@ -1,4 +1,4 @@
-"""motioncue.tune: a seeded search is the same on one worker and on two; the best tuning is
+"""motioncue.tune: a seeded search is the same on one worker and on two, with either runner; the best tuning is
 written as a cueing file that loads, with its score table in a comment."""
 import csv
 import subprocess
@@ -8,8 +8,8 @@ import tomllib
 from conftest import AGGRESSIVE, DRIVES, ROOT
 
 
-def tune(motioncue, out, workers):
-    args = [sys.executable, "-m", "motioncue.tune", "--motioncue", motioncue, "--config", AGGRESSIVE,
+def tune(motioncue, out, workers, runner):
+    args = [sys.executable, "-m", "motioncue.tune", "--motioncue", motioncue, "--runner", runner, "--config", AGGRESSIVE,
             "--space", "", "--param", "cueing:translational.x.gain=0.2:0.6",
             "--param", "cueing:tilt.x.rate_limit_degps=3:12", "--plant", "off",
             "--trials", "6", "--batch", "3", "--startup", "3", "--seed", "7", "--no-holdout",
@@ -22,8 +22,9 @@ def tune(motioncue, out, workers):
 
 
 def test_seeded_search_is_the_same_for_any_worker_count(motioncue, tmp_path):
-    tune(motioncue, tmp_path / "one", 1)
-    r = tune(motioncue, tmp_path / "two", 2)
+    # and whichever runner replays the trials (a process per task; the workers' own processes)
+    tune(motioncue, tmp_path / "one", 1, "process")
+    r = tune(motioncue, tmp_path / "two", 2, "module")
     one = (tmp_path / "one" / "trials.csv").read_text()
     assert one == (tmp_path / "two" / "trials.csv").read_text()
     with open(tmp_path / "one" / "trials.csv", newline="") as f:

@@ -122,3 +122,32 @@ def test_omct_cueing_chain_matches_its_linear_model():
         assert r["cueing_gain"][k] == pytest.approx(r["linear_gain"][k], rel=2e-3), (r["test"][k], r["omega_radps"][k])
     assert np.isnan(r["whole_gain"]).all()  # plant off: no actual motion
     assert set(motioncue.omct_tests()) >= {"surge", "pitch", "sway_to_roll"}
+
+
+def test_replay_in_process_writes_the_clis_report(cli, source_dir, tmp_path):
+    """motioncue.replay is `motioncue replay` of one drive: the same summary.json (but for the
+    wall times and the tool's own version), the same time series text, and its errors name
+    the file, line and value."""
+    import json
+    drive = source_dir / "config/scenarios/double_lane_change.toml"
+    subprocess.run([cli, "replay", "--scenario", str(drive), "--plant", "off", "--out", str(tmp_path / "cli"),
+                    "--no-figures", "--quiet", "--decimate", "50"], check=True)
+    config = motioncue.load_engine_config(plant="off")
+    assert motioncue.replay(config, "scenario", str(drive), tmp_path / "mod", decimate=50) == []
+    volatile = {"real_time_factor", "engine_wall_time_s", "run_real_time_factor", "run_wall_time_s", "config"}
+    a = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    b = json.loads((tmp_path / "mod" / "summary.json").read_text())
+    assert {k: v for k, v in a.items() if k not in volatile} == {k: v for k, v in b.items() if k not in volatile}
+    assert a["perception"]["error_index"] > 1.0  # a real run, not two empty ones
+    assert (tmp_path / "cli" / "timeseries.csv").read_text() == (tmp_path / "mod" / "timeseries.csv").read_text()
+    # bad input: a wrong kind, a bad row, a bad decimate; nothing written
+    with pytest.raises(motioncue.ConfigError, match="neither"):
+        motioncue.replay(config, "lcm", str(drive), tmp_path / "x")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,fx_mps2,fy_mps2,fz_mps2,wx_radps,wy_radps,wz_radps\n0,0,0,9.81,0,0,0\n0.01,0,nan?,9.81,0,0,0\n")
+    with pytest.raises(motioncue.ConfigError) as e:
+        motioncue.replay(config, "input", str(bad), tmp_path / "y")
+    assert e.value.line == 3 and "nan?" in str(e.value)
+    with pytest.raises(motioncue.ConfigError, match="decimate"):
+        motioncue.replay(config, "scenario", str(drive), tmp_path / "z", decimate=0)
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists() and not (tmp_path / "z").exists()
