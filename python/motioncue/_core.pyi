@@ -185,8 +185,8 @@ def replay(
 ) -> List[str]:
     """`motioncue replay` of one drive in this process (the GIL released): kind "scenario"
     (a scenario TOML) or "input" (a vehicle CSV). Writes the report (summary.json,
-    timeseries.csv every decimate-th tick, the PNG figures when asked) into out_dir, only when
-    the run succeeds: the CLI's library call, the same summary to the bit. Returns the CSV
+    timeseries.csv every decimate-th tick, the PNG figures when asked) into out_dir; its files
+    appear only when the run succeeds: the CLI's library call, the same summary to the bit. Returns the CSV
     reader's warnings; raises ConfigError naming file, line and key."""
 
 def omct_tests() -> List[str]: ...

@@ -12,8 +12,10 @@ A tuning is a base engine TOML (--config, repeatable) plus overrides FILE:KEY=VA
 override to every tuning. Every override is checked against the files, every tuning is
 loaded by the C++ loader (`motioncue check`), before anything runs.
 
-Each run (tuning, drive) is one `motioncue replay` of the tuning's two files, written into a
-temporary folder on the worker; its summary.json and perception scores become a row of
+Each run (tuning, drive) is a replay of the tuning's two files, written into a temporary
+folder on the worker — in the worker's own process through the native module (the default,
+--runner module: motioncue.replay, the CLI's library calls) or as one `motioncue replay` per
+task (--runner process, the default with --motioncue); its summary.json and perception scores become a row of
 OUT/runs.csv and OUT/runs.parquet with the overrides as columns (runs.jsonl is the journal:
 a restarted sweep with the same --out skips the runs already in it). OUT/tunings.csv holds one
 row per tuning (mean error index over its drives, worst peak stroke use, guard time) and
@@ -38,6 +40,7 @@ import os
 import pathlib
 import random
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -114,13 +117,21 @@ class Options:
     motioncue: str = DEFAULT_MOTIONCUE
     plant: str | None = None          # "on" / "off": override the configurations'
     decimate: int = DEFAULT_DECIMATE
-    retries: int = 2                  # extra attempts of a run whose replay was killed or whose worker died
+    retries: int = 2                  # runner "process": extra attempts of a task whose replay was killed by a signal
     # "module": each run is motioncue.replay() in the worker's own process (the CLI's library
     # call, the GIL released: no process start per task); "process": `motioncue replay` of the
     # program `motioncue` (another build, or a worker without this package's native module).
-    runner: str = "module"
+    # None: "process" when `motioncue` is another program than this build's, else "module".
+    runner: str | None = None
     # Tests only: a flag file; the first module-runner task that removes it kills its worker.
     test_kill_once: str | None = None
+
+    def __post_init__(self):
+        if self.runner is None:
+            same = os.path.abspath(self.motioncue) == os.path.abspath(DEFAULT_MOTIONCUE)
+            self.runner = "module" if same else "process"
+        if self.runner not in ("module", "process"):
+            raise ov.OverrideError(f"runner {self.runner!r}: must be 'module' or 'process'")
 
 
 def run_id(t: ov.Tuning, d: Drive, o: Options) -> str:
@@ -327,29 +338,37 @@ def _replay_in_process(engines: Sequence[pathlib.Path], drives: Sequence[Drive],
     """What `motioncue replay --config E... --scenario/--input D... --plant P --decimate N
     --no-figures` does, in this process: the same library calls (configuration loader, drive
     reader, run_replay), so the same summary.json to the bit."""
-    import motioncue
+    try:
+        import motioncue
+        motioncue.replay  # noqa: B018 (a worker with an older build of the package has none)
+    except (ImportError, AttributeError) as err:
+        raise ReplayFailed(f"this worker cannot run the replay in its process ({err}); give the sweep "
+                           "--runner process (and --motioncue PATH of the tool on the workers)", retryable=False) from None
     if o.test_kill_once:
         try:
             os.remove(o.test_kill_once)
         except FileNotFoundError:
             pass
         else:
-            os.kill(os.getpid(), 9)
+            os.kill(os.getpid(), signal.SIGKILL)
     for k, e in enumerate(engines):
         try:
             config = motioncue.load_engine_config(str(e), plant=o.plant)
-            for d in drives:
-                motioncue.replay(config, d.kind, d.abspath, str(out / f"t{k}" / d.stem), decimate=o.decimate)
         except motioncue.ConfigError as err:
             raise ReplayFailed(f"motioncue.replay: {err}", retryable=False) from None
-        except Exception as err:  # the run's own failure (a C++ exception): not the worker's
-            raise ReplayFailed(f"motioncue.replay: {type(err).__name__}: {err}", retryable=False) from None
+        for j, d in enumerate(drives):
+            try:  # a folder per drive by its place (two drives may share a file name)
+                motioncue.replay(config, d.kind, d.abspath, out / f"t{k}" / f"d{j}", decimate=o.decimate)
+            except motioncue.ConfigError as err:  # names its own file and line
+                raise ReplayFailed(f"motioncue.replay: {err}", retryable=False) from None
+            except Exception as err:  # the run's own failure (a C++ exception), not the worker's
+                raise ReplayFailed(f"motioncue.replay: {d.path}: {type(err).__name__}: {err}", retryable=False) from None
 
 
 def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Options,
                 keep: Sequence[str] | None = None) -> dict:
-    """Replays tunings on drives (one `motioncue replay`, one engine at a time) in a private
-    temporary folder; returns {'summaries': [[per drive] per tuning], 'worker': ..., 'seconds': ...}."""
+    """Replays tunings on drives (one engine at a time: in this process, or one `motioncue
+    replay` for them all with runner "process") in a private temporary folder; returns {'summaries': [[per drive] per tuning], 'worker': ..., 'seconds': ...}."""
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="motioncue-sweep-") as tmp:
         engines = [ov.write_tuning(t, pathlib.Path(tmp) / f"t{k}") for k, t in enumerate(tunings)]
@@ -362,7 +381,7 @@ def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Option
                 why = f"killed by signal {-r.returncode}" if r.returncode < 0 else f"exit {r.returncode}"
                 raise ReplayFailed(f"motioncue replay {why}: {r.stderr.strip()[-2000:]}", retryable=r.returncode < 0)
         else:
-            raise ReplayFailed(f"runner {o.runner!r}: must be 'module' or 'process'", retryable=False)
+            raise ReplayFailed(f"runner {o.runner!r}: must be 'module' or 'process'", retryable=False)  # see Options
         summaries = read_summaries(out, engines, drives)
         for k, dest in enumerate(keep or []):
             dest = pathlib.Path(dest)
@@ -838,7 +857,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="module: each run in the Dask worker's process through the native module (the default); "
                         "process: `motioncue replay` per task (the default with --motioncue)")
     p.add_argument("--decimate", type=int, default=DEFAULT_DECIMATE, help="replay --decimate (the time series is not kept)")
-    p.add_argument("--retries", type=int, default=2, help="extra attempts of a run whose worker died or replay was killed")
+    p.add_argument("--retries", type=int, default=2,
+                   help="--runner process: extra attempts of a task whose replay was killed by a signal (a worker's death "
+                        "is retried by Dask, up to its allowed-failures, with either runner)")
     p.add_argument("--tunings-per-task", type=int, default=1,
                    help="tunings replayed by one task, one process (default 1; more: less start-up per run)")
     p.add_argument("--keep-reports", action="store_true", help="keep each tuning's files and reports in OUT/reports/")

@@ -490,12 +490,12 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "replay",
-      [](const EngineConfig& c, const std::string& kind, const std::string& path, const fs::path& out_dir,
+      [](const EngineConfig& c, const std::string& kind, const fs::path& path, const fs::path& out_dir,
          int decimate, bool figures) {
         if (decimate < 1 || decimate > 1000000)
           throw ConfigError("", 0, "decimate", "is " + std::to_string(decimate) + "; must be 1 to 1000000");
         std::vector<std::string> warnings;
-        const report::ReplayInput in = report::replay_input(kind, path, c, DriveLimits{}, &warnings);
+        const report::ReplayInput in = report::replay_input(kind, path.string(), c, DriveLimits{}, &warnings);
         report::ReplayOptions o;
         o.out_dir = out_dir;
         o.decimate = decimate;
@@ -511,7 +511,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("figures") = false,
       "`motioncue replay` of one drive in this process: kind 'scenario' (a scenario TOML) or 'input' (a vehicle "
       "CSV); writes the report (summary.json, timeseries.csv every decimate-th tick, the figures when asked) into "
-      "out_dir, created when missing, only when the run succeeds. The same library call as the CLI's, so the "
+      "out_dir, created when missing; its files appear only when the run succeeds. The same library call as the CLI's, so the "
       "same summary to the bit. Returns the CSV reader's warnings. Raises ConfigError naming file, line and key.");
 
   m.def(

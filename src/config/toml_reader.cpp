@@ -210,6 +210,11 @@ struct TomlFile::Impl {
 
 namespace {
 std::mutex parse_mutex;
+// Parses per file (the tests' check that each file is read once per load). A long-lived
+// process loading ever new files (a sweep's worker: new temporary paths every task) would
+// grow it without end: past kMaxCountedFiles distinct files it starts again.
+constexpr std::size_t kMaxCountedFiles = 4096;
+long parse_total = 0;
 std::map<std::string, long>& parse_counts() {
   static std::map<std::string, long> counts;
   return counts;
@@ -233,9 +238,7 @@ std::string without_unit(const std::string& key) {
 
 long TomlFile::parse_count() {
   std::lock_guard<std::mutex> g(parse_mutex);
-  long n = 0;
-  for (const auto& [path, count] : parse_counts()) n += count;
-  return n;
+  return parse_total;
 }
 
 long TomlFile::parse_count(const std::filesystem::path& path) {
@@ -263,7 +266,11 @@ TomlFile::TomlFile(const std::filesystem::path& path) : path_(path.string()), im
   }
   {
     std::lock_guard<std::mutex> g(parse_mutex);
-    ++parse_counts()[std::filesystem::absolute(path).lexically_normal().string()];
+    const std::string key = std::filesystem::absolute(path).lexically_normal().string();
+    auto& counts = parse_counts();
+    if (counts.size() >= kMaxCountedFiles && counts.find(key) == counts.end()) counts.clear();
+    ++counts[key];
+    ++parse_total;
   }
   std::string text;
   {

@@ -171,6 +171,15 @@ def test_table_equals_single_process_replays_bit_for_bit(motioncue, client, tmp_
                        client=client)
     assert proc.ran == 4
     assert (tmp_path / "s3" / "runs.csv").read_text() == (tmp_path / "s" / "runs.csv").read_text()
+    # and with the plant on (CVODE): one tuning, one drive, both runners
+    for runner in ("module", "process"):
+        on = sweep.sweep(tunings[:1], drives[:1], tmp_path / f"on_{runner}", sweep.Options(motioncue=motioncue, runner=runner,
+                                                                                        plant="on"), client=client)
+        assert on.ran == 1 and not on.failed
+    on_rows = (tmp_path / "on_module" / "runs.csv").read_text()
+    assert on_rows == (tmp_path / "on_process" / "runs.csv").read_text()
+    row = next(csv.DictReader(on_rows.splitlines()))
+    assert row["plant"].startswith("on (cvode") and float(row["peak_hydraulic_power_W"]) > 1000  # the plant ran
     # the per-tuning table and the plot
     with open(tmp_path / "s" / "tunings.csv", newline="") as f:
         t = list(csv.DictReader(f))
@@ -254,13 +263,26 @@ def test_a_worker_dying_in_its_own_replay_is_retried_and_reported(motioncue, cli
 
 def test_a_bad_drive_fails_its_runs_naming_the_file_and_line(motioncue, client, tmp_path):
     # runner "module": the C++ reader's ConfigError is the run's failure (not retried), with
-    # its file and line; the other drive's runs go on
+    # its file and line
     bad = tmp_path / "bad_drive.csv"
     bad.write_text("time_s,fx_mps2,fy_mps2,fz_mps2,wx_radps,wy_radps,wz_radps\n0,0,0,9.81,0,0,0\n0.01,zero,0,9.81,0,0,0\n")
     base = ov.BaseConfig.load(AGGRESSIVE)
     drives = [sweep.Drive.of("input", str(bad))]
-    out = sweep.sweep([ov.tuning(base, [])], drives, tmp_path / "s", sweep.Options(motioncue=motioncue, plant="off"),
-                      client=client)
+    good = sweep.Drive.of("scenario", DRIVES[0])
+    o = sweep.Options(motioncue=motioncue, plant="off")
+    out = sweep.sweep([ov.tuning(base, [])], drives, tmp_path / "s", o, client=client)
     assert out.ran == 0 and len(out.failed) == 1 and not out.retried
     why = out.failed[0][1]
-    assert "bad_drive.csv:3:" in why and "zero" in why, why
+    assert why.startswith("ReplayFailed: motioncue.replay: ") and "bad_drive.csv:3:" in why and "zero" in why, why
+    # the same bad drive beside a good one, in another sweep's tuning: the good run's row is there
+    both = sweep.sweep([ov.tuning(base, ["cueing:translational.x.gain=0.3"])], [good], tmp_path / "t", o, client=client)
+    assert both.ran == 1 and not both.failed and float(both.rows[0]["perception.error_index"]) > 0
+
+
+def test_the_runner_follows_the_program_unless_given(motioncue):
+    assert sweep.Options().runner == "module"
+    assert sweep.Options(motioncue=sweep.DEFAULT_MOTIONCUE).runner == "module"
+    assert sweep.Options(motioncue="/opt/other-build/bin/motioncue").runner == "process"
+    assert sweep.Options(motioncue="/opt/other-build/bin/motioncue", runner="module").runner == "module"
+    with pytest.raises(ov.OverrideError, match="runner 'fork'"):
+        sweep.Options(runner="fork")

@@ -22,11 +22,13 @@ def tune(motioncue, out, workers, runner):
 
 
 def test_seeded_search_is_the_same_for_any_worker_count(motioncue, tmp_path):
-    # and whichever runner replays the trials (a process per task; the workers' own processes)
-    tune(motioncue, tmp_path / "one", 1, "process")
+    # and whichever runner replays the trials (the workers' own processes; a process per task)
+    tune(motioncue, tmp_path / "one", 1, "module")
     r = tune(motioncue, tmp_path / "two", 2, "module")
+    tune(motioncue, tmp_path / "proc", 2, "process")
     one = (tmp_path / "one" / "trials.csv").read_text()
     assert one == (tmp_path / "two" / "trials.csv").read_text()
+    assert one == (tmp_path / "proc" / "trials.csv").read_text()
     with open(tmp_path / "one" / "trials.csv", newline="") as f:
         trials = list(csv.DictReader(f))
     assert len(trials) == 6
