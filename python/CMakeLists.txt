@@ -57,6 +57,6 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
   endif()
   add_test(NAME python_package
            COMMAND ${_venv_python} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python/package)
-  set_tests_properties(python_package PROPERTIES LABELS python TIMEOUT 600
+  set_tests_properties(python_package PROPERTIES LABELS python TIMEOUT 600 COST 150
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>;MOTIONCUE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

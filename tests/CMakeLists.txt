@@ -215,7 +215,7 @@ if(MOTIONCUE_BUILD_BENCHMARKS)
   # A smoke run (few samples) keeps the benchmarks building and running in CI; the real
   # measurement is scripts/bench.sh.
   add_test(NAME benchmarks_smoke COMMAND motioncue_bench [benchmark] --benchmark-samples 3 --benchmark-no-analysis)
-  set_tests_properties(benchmarks_smoke PROPERTIES LABELS benchmark)
+  set_tests_properties(benchmarks_smoke PROPERTIES LABELS benchmark COST 150)
   if(MOTIONCUE_BUILD_DAEMON)
     # The bridges' throughput and added latency over UDP on lo (scripts/bench.sh); a short
     # smoke run in CI (bridge_benchmark_smoke: 0.3 s per bridge at 2 kHz).
@@ -294,7 +294,9 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS)
     add_test(NAME python_sweep_and_tune
              COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tune.py)
-    set_tests_properties(python_sweep_and_tune PROPERTIES LABELS python TIMEOUT 600
+    # COST: started among the first (it runs two Dask workers for about 40 s), not last, where
+    # a fresh clone's ctest (no timing data) put it behind every short test.
+    set_tests_properties(python_sweep_and_tune PROPERTIES LABELS python TIMEOUT 600 COST 150
                          ENVIRONMENT "MOTIONCUE_CLI=$<TARGET_FILE:motioncue_cli>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
   else()
     message(STATUS "no ${PROJECT_SOURCE_DIR}/.venv (scripts/setup.sh makes it): the Python sweep tests are not registered")
