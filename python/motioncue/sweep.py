@@ -15,7 +15,7 @@ loaded by the C++ loader (`motioncue check`), before anything runs.
 Each run (tuning, drive) is a replay of the tuning's two files, written into a temporary
 folder on the worker — in the worker's own process through the native module (the default,
 --runner module: motioncue.replay, the CLI's library calls) or as one `motioncue replay` per
-task (--runner process, the default with --motioncue); its summary.json and perception scores become a row of
+task (--runner process, the default with another --motioncue); its summary.json and perception scores become a row of
 OUT/runs.csv and OUT/runs.parquet with the overrides as columns (runs.jsonl is the journal:
 a restarted sweep with the same --out skips the runs already in it). OUT/tunings.csv holds one
 row per tuning (mean error index over its drives, worst peak stroke use, guard time) and
@@ -367,21 +367,20 @@ def _replay_in_process(engines: Sequence[pathlib.Path], drives: Sequence[Drive],
 
 def replay_task(tunings: Sequence[ov.Tuning], drives: Sequence[Drive], o: Options,
                 keep: Sequence[str] | None = None) -> dict:
-    """Replays tunings on drives (one engine at a time: in this process, or one `motioncue
-    replay` for them all with runner "process") in a private temporary folder; returns {'summaries': [[per drive] per tuning], 'worker': ..., 'seconds': ...}."""
+    """Replays tunings on drives, one engine at a time (in this process, or one `motioncue
+    replay` for them all with runner "process"), in a private temporary folder; returns
+    {'summaries': [[per drive] per tuning], 'worker': ..., 'seconds': ...}."""
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="motioncue-sweep-") as tmp:
         engines = [ov.write_tuning(t, pathlib.Path(tmp) / f"t{k}") for k, t in enumerate(tunings)]
         out = pathlib.Path(tmp) / "report"
         if o.runner == "module":
             _replay_in_process(engines, drives, out, o)
-        elif o.runner == "process":
+        else:  # "process" (Options checks the name)
             r = subprocess.run(replay_command(o.motioncue, engines, drives, out, o), capture_output=True, text=True)
             if r.returncode != 0:
                 why = f"killed by signal {-r.returncode}" if r.returncode < 0 else f"exit {r.returncode}"
                 raise ReplayFailed(f"motioncue replay {why}: {r.stderr.strip()[-2000:]}", retryable=r.returncode < 0)
-        else:
-            raise ReplayFailed(f"runner {o.runner!r}: must be 'module' or 'process'", retryable=False)  # see Options
         summaries = read_summaries(out, engines, drives)
         for k, dest in enumerate(keep or []):
             dest = pathlib.Path(dest)
@@ -851,11 +850,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", required=True, help="the sweep's folder (its table: a restart skips the runs in it)")
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--motioncue", help="the motioncue program (same path on every worker; implies --runner process; "
-                                       "default build/bin/motioncue, which checks the tunings)")
+    p.add_argument("--motioncue", help="the motioncue program (same path on every worker; another than this build's "
+                                       "implies --runner process; default build/bin/motioncue, which checks the tunings)")
     p.add_argument("--runner", choices=["module", "process"],
                    help="module: each run in the Dask worker's process through the native module (the default); "
-                        "process: `motioncue replay` per task (the default with --motioncue)")
+                        "process: `motioncue replay` per task (the default with another --motioncue)")
     p.add_argument("--decimate", type=int, default=DEFAULT_DECIMATE, help="replay --decimate (the time series is not kept)")
     p.add_argument("--retries", type=int, default=2,
                    help="--runner process: extra attempts of a task whose replay was killed by a signal (a worker's death "
@@ -877,7 +876,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not drives:
             drives = [Drive.of("scenario", str(HERE / s)) for s in SHIPPED_DRIVES]
         o = Options(motioncue=a.motioncue or DEFAULT_MOTIONCUE, plant=a.plant, decimate=a.decimate, retries=a.retries,
-                    runner=a.runner or ("process" if a.motioncue else "module"))
+                    runner=a.runner)
         if a.check:
             runs = plan(tunings, drives, o)
             validate(tunings, o.motioncue)

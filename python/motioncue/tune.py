@@ -253,7 +253,7 @@ def tune(a, log: Callable[[str], None]) -> int:
     holdout = [sw.Drive.of("scenario", s if pathlib.Path(s).exists() else str(sw.HERE / s))
                for s in (a.holdout if a.holdout is not None else DEFAULT_HOLDOUT)]
     o = sw.Options(motioncue=a.motioncue or sw.DEFAULT_MOTIONCUE, plant=a.plant, decimate=a.decimate,
-                   retries=a.retries, runner=a.runner or ("process" if a.motioncue else "module"))
+                   retries=a.retries, runner=a.runner)
     # before anything runs: the corners of the box through the C++ loader
     corners = [tuning_of(base, params, {p.name: (int(p.low) if p.integer else p.low) for p in params}),
                tuning_of(base, params, {p.name: (int(p.high) if p.integer else p.high) for p in params})]
@@ -381,11 +381,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", required=True)
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--motioncue", help="the motioncue program (implies --runner process; default build/bin/motioncue, "
-                                       "which checks the tunings)")
+    p.add_argument("--motioncue", help="the motioncue program (another than this build's implies --runner process; "
+                                       "default build/bin/motioncue, which checks the tunings)")
     p.add_argument("--runner", choices=["module", "process"],
                    help="as python -m motioncue.sweep's: each replay in the worker's process (module, the default) or "
-                        "a `motioncue replay` per task (process, the default with --motioncue)")
+                        "a `motioncue replay` per task (process, the default with another --motioncue)")
     p.add_argument("--decimate", type=int, default=sw.DEFAULT_DECIMATE)
     p.add_argument("--retries", type=int, default=2)
     a = p.parse_args(argv)

@@ -225,11 +225,17 @@ if [ "$1" = replay ] && rm "{flag}" 2>/dev/null; then kill -9 $PPID; sleep 10; e
 exec "{motioncue}" "$@"
 """)
     wrapper.chmod(0o755)
+    assert_one_death_retried(sweep.Options(motioncue=str(wrapper), plant="off", runner="process"), flag, motioncue,
+                             client, tmp_path)
+
+
+def assert_one_death_retried(o, flag, motioncue, client, tmp_path):
+    """Three runs under options `o` whose first task kills its worker (and removes `flag`):
+    all done, the death reported, the table the same as without it."""
     base = ov.BaseConfig.load(AGGRESSIVE)
     tunings = [ov.tuning(base, [f"cueing:translational.y.gain={g}"]) for g in (0.2, 0.3, 0.4)]
     drives = [sweep.Drive.of("scenario", DRIVES[0])]
-    out = sweep.sweep(tunings, drives, tmp_path / "s", sweep.Options(motioncue=str(wrapper), plant="off", runner="process"),
-                      client=client)
+    out = sweep.sweep(tunings, drives, tmp_path / "s", o, client=client)
     assert not flag.exists()
     assert out.ran == 3 and not out.failed
     # the run that was running, and one queued behind it on the same worker, if any
@@ -246,19 +252,9 @@ def test_a_worker_dying_in_its_own_replay_is_retried_and_reported(motioncue, cli
     # task kills (as a crash in the engine would)
     flag = tmp_path / "kill-once"
     flag.write_text("")
-    base = ov.BaseConfig.load(AGGRESSIVE)
-    tunings = [ov.tuning(base, [f"cueing:translational.y.gain={g}"]) for g in (0.2, 0.3, 0.4)]
-    drives = [sweep.Drive.of("scenario", DRIVES[0])]
     o = sweep.Options(motioncue=motioncue, plant="off", test_kill_once=str(flag))
     assert o.runner == "module"
-    out = sweep.sweep(tunings, drives, tmp_path / "s", o, client=client)
-    assert not flag.exists()
-    assert out.ran == 3 and not out.failed
-    assert 1 <= len(out.worker_deaths) <= 2 and all("worker it was running or queued on died" in d
-                                                    for d in out.worker_deaths)
-    ok = sweep.sweep(tunings, drives, tmp_path / "t", sweep.Options(motioncue=motioncue, plant="off"), client=client)
-    assert (tmp_path / "s" / "runs.csv").read_text() == (tmp_path / "t" / "runs.csv").read_text()
-    assert not ok.worker_deaths
+    assert_one_death_retried(o, flag, motioncue, client, tmp_path)
 
 
 def test_a_bad_drive_fails_its_runs_naming_the_file_and_line(motioncue, client, tmp_path):
