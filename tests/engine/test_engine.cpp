@@ -2,9 +2,14 @@
 // hydraulic plant, the guard under violent input, determinism, and bad input.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <random>
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
 
+#include "motioncue/detail/flush_subnormals.hpp"
 #include "motioncue/engine/engine.hpp"
 #include "support/cueing_support.hpp"
 
@@ -180,6 +185,68 @@ TEST_CASE("engine: violent random vehicle input never commands beyond the limits
 TEST_CASE("engine: deterministic to the bit", "[engine]") {
   const EngineConfig c = shipped();
   CHECK(first_difference(c, c, 2) == 0);
+}
+
+// The subnormal values the output's filtered signals hold this tick (washout request, cue
+// input, perception of both, the legs' desired motion).
+int subnormals(const EngineOutput& o) {
+  int n = 0;
+  const auto count = [&n](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) n += std::fpclassify(v.data()[i]) == FP_SUBNORMAL;
+  };
+  const WashoutOutput& w = o.washout;
+  for (const Vector3* v : {&w.p_head, &w.v_head, &w.a_head, &w.rpy, &w.rpy_dot, &w.rpy_ddot, &w.rpy_hp, &w.rpy_tilt,
+                           &w.f_scaled, &w.w_scaled, &o.cue_input.f_H, &o.cue_input.w_H, &o.cue_input.dw_H,
+                           &o.perceived_vehicle.f, &o.perceived_vehicle.w, &o.perceived_simulator.f,
+                           &o.perceived_simulator.w})
+    count(*v);
+  count(o.legs_desired.velocity);
+  count(o.legs_desired.acceleration);
+  return n;
+}
+
+TEST_CASE("engine: subnormals are flushed inside a tick, whatever the caller's mode, and the mode is restored",
+          "[engine]") {
+  // A surge and yaw pulse of 1e-300 (normal numbers, some 1e8 above the subnormal range),
+  // then rest: the filters' states are in the subnormal range (below 2.2e-308) from the
+  // first ticks on, where without the flush the arithmetic is some hundred times slower; on real
+  // drives the states get there after minutes of cruising (docs/engine.md, "Subnormal numbers").
+  EngineConfig c = shipped();
+  c.plant_enabled = false;
+  Engine plain(c), flushed(c);
+  long differing = 0, found = 0, mode_changed = 0;
+  const int ticks = int(std::lround(10.0 / c.dt));
+  for (int i = 1; i <= ticks; ++i) {
+    const double t = i * c.dt;
+    VehicleState v;
+    v.time = t;
+    v.speed = 20.0;
+    if (t < 0.5) v.a_IVo_V.x() = 1e-300, v.w_IV_V.z() = 1e-300;
+#if defined(__SSE2__)
+    constexpr unsigned kControl = ~0x3Fu;  // MXCSR without its sticky exception flags
+    const unsigned before = _mm_getcsr() & kControl;
+    plain.step(v);  // the caller's default IEEE mode
+    mode_changed += (_mm_getcsr() & kControl) != before;
+#else
+    plain.step(v);
+#endif
+    {
+      const detail::FlushSubnormals caller;  // a caller that flushes subnormals itself
+      flushed.step(v);
+    }
+    const EngineOutput &a = plain.output(), &b = flushed.output();
+    found += subnormals(a);
+    differing += !same(a.washout.rpy, b.washout.rpy) || !same(a.washout.p_head, b.washout.p_head) ||
+                 !same(a.legs_command.length, b.legs_command.length) || !same(a.force, b.force) ||
+                 !same(a.perceived_simulator.f, b.perceived_simulator.f) ||
+                 !same(a.perceived_simulator.w, b.perceived_simulator.w);
+  }
+  INFO(ticks << " ticks");
+  CHECK(mode_changed == 0);
+  if (detail::FlushSubnormals::kSupported) {
+    CHECK(found == 0);
+    CHECK(differing == 0);
+  }
 }
 
 TEST_CASE("engine: leg_forces = false (plant off) moves the platform to the bit as before, its forces held at rest",

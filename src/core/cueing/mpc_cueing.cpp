@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "motioncue/cueing/simulator_cue.hpp"
+#include "motioncue/detail/flush_subnormals.hpp"
 #include "motioncue/kinematics/rotation.hpp"
 #include "mpc_qp.hpp"
 
@@ -196,6 +197,9 @@ void MpcCueing::end_tick(long tick, const VestibularModel& vehicle, const Vestib
 }
 
 bool MpcCueing::solve() {
+  // The solver thread's result must be the inline solve's, to the bit: the same mode as
+  // Engine::step (detail/flush_subnormals.hpp).
+  const detail::FlushSubnormals ftz;
   if (!pending_.exchange(false, std::memory_order_acq_rel)) return false;
   if (!requests_.take()) return false;
   const Request& r = requests_.read_slot();

@@ -6,6 +6,7 @@
 #include "motioncue/cueing/classical_washout.hpp"
 #include "motioncue/cueing/mpc_cueing.hpp"
 #include "motioncue/cueing/simulator_cue.hpp"
+#include "motioncue/detail/flush_subnormals.hpp"
 #include "motioncue/dynamics/inverse_dynamics.hpp"
 #include "motioncue/engine/workspace_guard.hpp"
 #include "motioncue/hydraulics/actuator_load.hpp"
@@ -109,13 +110,24 @@ void Engine::restart_cueing() noexcept {
   if (impl_->mpc_) impl_->mpc_->reset();
 }
 bool Engine::cueing_solve_pending() const noexcept { return impl_->mpc_ && impl_->mpc_->solve_pending(); }
-bool Engine::solve_cueing() { return impl_->mpc_ && impl_->mpc_->solve(); }
+bool Engine::solve_cueing() { return impl_->mpc_ && impl_->mpc_->solve(); }  // MpcCueing::solve flushes subnormals itself
 MpcCueing* Engine::mpc() noexcept { return impl_->mpc_.get(); }
 const MpcCueing* Engine::mpc() const noexcept { return impl_->mpc_.get(); }
-EngineStatus Engine::step(const VehicleState& input) noexcept { return impl_->step(input, 1.0); }
-EngineStatus Engine::step(const VehicleState& input, double cue_gain) noexcept { return impl_->step(input, cue_gain); }
+// Every tick runs with subnormals flushed (detail/flush_subnormals.hpp): fast, and the same
+// bits whatever mode the caller's thread is in.
+EngineStatus Engine::step(const VehicleState& input) noexcept {
+  const detail::FlushSubnormals ftz;
+  return impl_->step(input, 1.0);
+}
+EngineStatus Engine::step(const VehicleState& input, double cue_gain) noexcept {
+  const detail::FlushSubnormals ftz;
+  return impl_->step(input, cue_gain);
+}
 long Engine::input_spikes() const noexcept { return impl_->conditioning_.spikes(); }
-EngineStatus Engine::step_legs(const LegState& desired) noexcept { return impl_->step_legs(desired); }
+EngineStatus Engine::step_legs(const LegState& desired) noexcept {
+  const detail::FlushSubnormals ftz;
+  return impl_->step_legs(desired);
+}
 const EngineOutput& Engine::output() const noexcept { return impl_->out_; }
 const EngineParams& Engine::params() const noexcept { return impl_->config_; }
 const PlatformModel& Engine::platform() const noexcept { return impl_->model_; }

@@ -1,6 +1,7 @@
 #include "motioncue/config/scenario_config.hpp"
 #include "motioncue/config/vehicle_csv.hpp"
 #include "motioncue/cueing/mpc_cueing.hpp"
+#include "motioncue/detail/flush_subnormals.hpp"
 #include "motioncue/hydraulics/capacity_monitor.hpp"
 #include "motioncue/param_error.hpp"
 #include "motioncue/platform_model.hpp"
@@ -71,6 +72,7 @@ ReplayScorer::ReplayScorer(const EngineConfig& c, std::string name)
 }
 
 void ReplayScorer::add(const EngineOutput& o, double step_seconds) noexcept {
+  const detail::FlushSubnormals ftz;  // its perception filters decay as the engine's do
   ReplaySummary& s = s_;
   engine_seconds_ += step_seconds;
   s.status_counts[int(o.status.code)] += 1;
