@@ -60,6 +60,10 @@ if(NOT TARGET hdf5::hdf5)
   target_compile_definitions(hdf5::hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 endif()
 set(MOTIONCUE_HDF5_LIBRARIES "${HDF5_C_LIBRARIES}")  # for the installed package's config
+# timeseries.h5's chunks are deflated with libdeflate (Debian's libdeflate-dev, pkg-config
+# only): the zlib stream HDF5's deflate filter writes, at twice zlib's speed (docs/replay.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate>=1.10)
 # The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
 # private static library) and proxsuite's headers (measured against DAQP: docs/cueing.md).
 set(MOTIONCUE_DAQP_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.deps/daqp-0.11.0/csrc" CACHE PATH
@@ -179,13 +183,13 @@ file(RELATIVE_PATH MOTIONCUE_PC_PREFIX_FROM_PCDIR "/prefix/${CMAKE_INSTALL_LIBDI
 set(_sundials_libs "-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense -lsundials_sunmatrixband -lsundials_sunlinsolband")
 if(BUILD_SHARED_LIBS)
   set(MOTIONCUE_PC_REQUIRES "")
-  set(MOTIONCUE_PC_REQUIRES_PRIVATE "tomlplusplus hdf5-serial")
+  set(MOTIONCUE_PC_REQUIRES_PRIVATE "tomlplusplus hdf5-serial libdeflate")
   set(MOTIONCUE_PC_LIBS "")
   set(MOTIONCUE_PC_LIBS_PRIVATE "-lmotioncue_daqp ${_sundials_libs} -lm")
   set(MOTIONCUE_PC_DAEMON_REQUIRES "")
   set(MOTIONCUE_PC_DAEMON_REQUIRES_PRIVATE "libcrypto libsystemd")
 else()
-  set(MOTIONCUE_PC_REQUIRES "tomlplusplus hdf5-serial")
+  set(MOTIONCUE_PC_REQUIRES "tomlplusplus hdf5-serial libdeflate")
   set(MOTIONCUE_PC_REQUIRES_PRIVATE "")
   set(MOTIONCUE_PC_LIBS "-lmotioncue_daqp ${_sundials_libs} -lm")
   set(MOTIONCUE_PC_LIBS_PRIVATE "")

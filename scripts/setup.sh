@@ -41,6 +41,7 @@ packages=(
   clang libclang-rt-14-dev                  # Clang 14 and its runtimes: ASan+UBSan, TSan, libFuzzer (docs/testing.md)
   libomp-14-dev                             # OpenMP for Clang: SUNDIALS's CMake config requires it
   libhdf5-dev                               # HDF5 1.10 (C): replay --format hdf5 (timeseries.h5)
+  libdeflate-dev                            # libdeflate 1.14: timeseries.h5's chunks, deflated at twice zlib's speed
   python3-dev                               # Python's headers: the native module motioncue._core
 )
 if [[ "${MOTIONCUE_SKIP_APT:-0}" != 1 ]]; then

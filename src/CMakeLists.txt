@@ -97,7 +97,8 @@ add_library(motioncue::tools ALIAS motioncue_tools)
 motioncue_library_properties(motioncue_tools tools)
 target_include_directories(motioncue_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motioncue_tools PUBLIC motioncue_core motioncue_config Threads::Threads
-                      PRIVATE hdf5::hdf5 $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:motioncue_warnings>)
+                      PRIVATE hdf5::hdf5 PkgConfig::LIBDEFLATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                              $<BUILD_INTERFACE:motioncue_warnings>)
 
 # ---- the umbrella ---------------------------------------------------------------------------
 add_library(motioncue INTERFACE)

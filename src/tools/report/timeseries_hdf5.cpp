@@ -1,6 +1,8 @@
 // timeseries.h5: one chunked, compressed 1-D dataset per column (docs/replay.md).
 #include <hdf5.h>
+#include <libdeflate.h>
 
+#include <cstdint>
 #include <mutex>
 #include <stdexcept>
 
@@ -53,12 +55,34 @@ void number_attribute(hid_t obj, const std::string& name, double value) {
   check(rc, "attribute " + name);
 }
 
+// HDF5's shuffle filter: byte j of element i goes to j * n + i (the planes of equal
+// significance together, which deflate then finds runs in).
+void shuffle8(const unsigned char* in, std::size_t n, unsigned char* out) {
+  for (std::size_t j = 0; j < 8; ++j)
+    for (std::size_t i = 0; i < n; ++i) out[j * n + i] = in[i * 8 + j];
+}
+
+constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
 class Hdf5Writer final : public TimeseriesWriter {
  public:
   Hdf5Writer(const std::filesystem::path& file, const Hdf5Options& o) : file_(file), chunk_(o.chunk_rows) {
     if (chunk_ < 1) throw std::invalid_argument("HDF5 chunk_rows must be >= 1");
+    if (o.deflate_level < 0 || o.deflate_level > 9)
+      throw std::invalid_argument("HDF5 deflate_level " + std::to_string(o.deflate_level) + " is not in 0..9");
     const auto& table = timeseries_table();
     buffer_.assign(table.size(), std::vector<double>(chunk_));
+    for (const TimeseriesColumn& c : table) integer_.push_back(c.kind == ColumnKind::Integer);
+    // Full chunks are compressed here with libdeflate (twice zlib's speed at level 1, the same
+    // zlib stream) and written as they are stored (H5Dwrite_chunk); the file is the one
+    // HDF5's own shuffle + deflate filters would write, read by any HDF5 reader.
+    if (o.deflate_level > 0 && kLittleEndian) {
+      compressor_ = libdeflate_alloc_compressor(o.deflate_level);
+      if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
+      shuffled_.resize(chunk_ * 8);
+      packed_.resize(libdeflate_zlib_compress_bound(compressor_, chunk_ * 8));
+      as_integers_.resize(chunk_);
+    }
     std::lock_guard<std::mutex> lock(hdf5_lock());
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as exceptions naming the file
     file_id_ = checked(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create " + file.string());
@@ -106,9 +130,12 @@ class Hdf5Writer final : public TimeseriesWriter {
   }
 
   ~Hdf5Writer() override {
+    if (compressor_) libdeflate_free_compressor(compressor_);
     std::lock_guard<std::mutex> lock(hdf5_lock());
     close_ids();
   }
+  Hdf5Writer(const Hdf5Writer&) = delete;
+  Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
   void write(const double* row) override {
     for (std::size_t k = 0; k < buffer_.size(); ++k) buffer_[k][filled_] = row[k];
@@ -125,6 +152,7 @@ class Hdf5Writer final : public TimeseriesWriter {
  private:
   void flush() {
     if (filled_ == 0) return;
+    if (filled_ == chunk_ && compressor_) return flush_compressed();
     std::lock_guard<std::mutex> lock(hdf5_lock());
     const hsize_t start = written_, count = filled_, total = written_ + filled_;
     const hid_t mem = H5Screate_simple(1, &count, nullptr);
@@ -137,6 +165,29 @@ class Hdf5Writer final : public TimeseriesWriter {
       if (fs >= 0) H5Sclose(fs);
     }
     H5Sclose(mem);
+    if (!ok) throw std::runtime_error("writing " + file_.string() + " failed (disk full?)");
+    written_ = total;
+    filled_ = 0;
+  }
+
+  // A full chunk of every column: shuffled and deflated here (outside the HDF5 lock, so
+  // parallel reports compress in parallel), then stored as it is.
+  void flush_compressed() {
+    const hsize_t start = written_, total = written_ + chunk_;
+    bool ok = true;
+    for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
+      const unsigned char* bytes = reinterpret_cast<const unsigned char*>(buffer_[k].data());
+      if (integer_[k]) {  // int64 in the file: the conversion HDF5's H5Dwrite would make
+        for (std::size_t i = 0; i < chunk_; ++i) as_integers_[i] = static_cast<std::int64_t>(buffer_[k][i]);
+        bytes = reinterpret_cast<const unsigned char*>(as_integers_.data());
+      }
+      shuffle8(bytes, chunk_, shuffled_.data());
+      const std::size_t n = libdeflate_zlib_compress(compressor_, shuffled_.data(), chunk_ * 8, packed_.data(), packed_.size());
+      ok = n > 0;
+      std::lock_guard<std::mutex> lock(hdf5_lock());
+      ok = ok && H5Dset_extent(datasets_[k], &total) >= 0;
+      ok = ok && H5Dwrite_chunk(datasets_[k], H5P_DEFAULT, 0u, &start, n, packed_.data()) >= 0;
+    }
     if (!ok) throw std::runtime_error("writing " + file_.string() + " failed (disk full?)");
     written_ = total;
     filled_ = 0;
@@ -156,6 +207,10 @@ class Hdf5Writer final : public TimeseriesWriter {
   hid_t file_id_ = -1;
   std::vector<hid_t> datasets_;
   std::vector<std::vector<double>> buffer_;  // per column, one chunk
+  std::vector<bool> integer_;                // per column: stored as int64
+  libdeflate_compressor* compressor_ = nullptr;  // none: HDF5's own filters (or none at level 0)
+  std::vector<unsigned char> shuffled_, packed_;
+  std::vector<std::int64_t> as_integers_;
   std::size_t filled_ = 0;
   hsize_t written_ = 0;
 };

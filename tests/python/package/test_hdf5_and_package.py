@@ -28,6 +28,8 @@ def expected_unit(name: str) -> str:
 
 
 def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_path):
+    # Case 2's 20 000 rows: one full chunk of 16 384 (shuffled and deflated by libdeflate, stored
+    # as it is) and a partial one (HDF5's own shuffle and deflate filters): h5py reads both.
     replay(cli, source_dir, tmp_path / "csv", "--plant", "on")
     replay(cli, source_dir, tmp_path / "h5", "--plant", "on", "--format", "hdf5")
     assert not (tmp_path / "h5" / "timeseries.csv").exists()
