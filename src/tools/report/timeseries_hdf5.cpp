@@ -3,6 +3,7 @@
 #include <libdeflate.h>
 
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -77,10 +78,10 @@ class Hdf5Writer final : public TimeseriesWriter {
     // zlib stream) and written as they are stored (H5Dwrite_chunk); the file is the one
     // HDF5's own shuffle + deflate filters would write, read by any HDF5 reader.
     if (o.deflate_level > 0 && kLittleEndian) {
-      compressor_ = libdeflate_alloc_compressor(o.deflate_level);
+      compressor_.reset(libdeflate_alloc_compressor(o.deflate_level));
       if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
       shuffled_.resize(chunk_ * 8);
-      packed_.resize(libdeflate_zlib_compress_bound(compressor_, chunk_ * 8));
+      packed_.resize(libdeflate_zlib_compress_bound(compressor_.get(), chunk_ * 8));
       as_integers_.resize(chunk_);
     }
     std::lock_guard<std::mutex> lock(hdf5_lock());
@@ -130,7 +131,6 @@ class Hdf5Writer final : public TimeseriesWriter {
   }
 
   ~Hdf5Writer() override {
-    if (compressor_) libdeflate_free_compressor(compressor_);
     std::lock_guard<std::mutex> lock(hdf5_lock());
     close_ids();
   }
@@ -177,12 +177,12 @@ class Hdf5Writer final : public TimeseriesWriter {
     bool ok = true;
     for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
       const unsigned char* bytes = reinterpret_cast<const unsigned char*>(buffer_[k].data());
-      if (integer_[k]) {  // int64 in the file: the conversion HDF5's H5Dwrite would make
+      if (integer_[k]) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
         for (std::size_t i = 0; i < chunk_; ++i) as_integers_[i] = static_cast<std::int64_t>(buffer_[k][i]);
         bytes = reinterpret_cast<const unsigned char*>(as_integers_.data());
       }
       shuffle8(bytes, chunk_, shuffled_.data());
-      const std::size_t n = libdeflate_zlib_compress(compressor_, shuffled_.data(), chunk_ * 8, packed_.data(), packed_.size());
+      const std::size_t n = libdeflate_zlib_compress(compressor_.get(), shuffled_.data(), chunk_ * 8, packed_.data(), packed_.size());
       ok = n > 0;
       std::lock_guard<std::mutex> lock(hdf5_lock());
       ok = ok && H5Dset_extent(datasets_[k], &total) >= 0;
@@ -208,7 +208,10 @@ class Hdf5Writer final : public TimeseriesWriter {
   std::vector<hid_t> datasets_;
   std::vector<std::vector<double>> buffer_;  // per column, one chunk
   std::vector<bool> integer_;                // per column: stored as int64
-  libdeflate_compressor* compressor_ = nullptr;  // none: HDF5's own filters (or none at level 0)
+  struct FreeCompressor {
+    void operator()(libdeflate_compressor* c) const noexcept { libdeflate_free_compressor(c); }
+  };
+  std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor_;  // none: HDF5's own filters (or none at level 0)
   std::vector<unsigned char> shuffled_, packed_;
   std::vector<std::int64_t> as_integers_;
   std::size_t filled_ = 0;
