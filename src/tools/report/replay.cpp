@@ -72,7 +72,9 @@ ReplayScorer::ReplayScorer(const EngineConfig& c, std::string name)
 }
 
 void ReplayScorer::add(const EngineOutput& o, double step_seconds) noexcept {
-  const detail::FlushSubnormals ftz;  // its perception filters decay as the engine's do
+  // The engine's output holds no subnormals, but the squares and co-moments of small errors
+  // (below 1.5e-154) underflow into them; flushed as in Engine::step.
+  const detail::FlushSubnormals ftz;
   ReplaySummary& s = s_;
   engine_seconds_ += step_seconds;
   s.status_counts[int(o.status.code)] += 1;

@@ -73,7 +73,6 @@ class Hdf5Writer final : public TimeseriesWriter {
       throw std::invalid_argument("HDF5 deflate_level " + std::to_string(o.deflate_level) + " is not in 0..9");
     const auto& table = timeseries_table();
     buffer_.assign(table.size(), std::vector<double>(chunk_));
-    for (const TimeseriesColumn& c : table) integer_.push_back(c.kind == ColumnKind::Integer);
     // Full chunks are compressed here with libdeflate (twice zlib's speed at level 1, the same
     // zlib stream) and written as they are stored (H5Dwrite_chunk); the file is the one
     // HDF5's own shuffle + deflate filters would write, read by any HDF5 reader.
@@ -175,9 +174,10 @@ class Hdf5Writer final : public TimeseriesWriter {
   void flush_compressed() {
     const hsize_t start = written_, total = written_ + chunk_;
     bool ok = true;
+    const auto& table = timeseries_table();
     for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
       const unsigned char* bytes = reinterpret_cast<const unsigned char*>(buffer_[k].data());
-      if (integer_[k]) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
+      if (table[k].kind == ColumnKind::Integer) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
         for (std::size_t i = 0; i < chunk_; ++i) as_integers_[i] = static_cast<std::int64_t>(buffer_[k][i]);
         bytes = reinterpret_cast<const unsigned char*>(as_integers_.data());
       }
@@ -207,7 +207,6 @@ class Hdf5Writer final : public TimeseriesWriter {
   hid_t file_id_ = -1;
   std::vector<hid_t> datasets_;
   std::vector<std::vector<double>> buffer_;  // per column, one chunk
-  std::vector<bool> integer_;                // per column: stored as int64
   struct FreeCompressor {
     void operator()(libdeflate_compressor* c) const noexcept { libdeflate_free_compressor(c); }
   };
