@@ -110,7 +110,7 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
   }
   {
     auto s = f.section("mpc.weights", {"perception", "neutral_position", "neutral_velocity", "acceleration", "jerk",
-                                       "terminal_position", "terminal_velocity"});
+                                       "terminal_position", "terminal_velocity", "false_cue", "false_cue_margin"});
     const auto six = [&](const char* key, const char* field, std::array<double, 6>& out) {
       const std::vector<double> v = s.as(field).numbers(key, 6, Range::non_negative());
       if (v.size() != 6)
@@ -119,6 +119,8 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     };
     six("perception", "perception_weight", p.perception_weight);
     six("jerk", "jerk_weight", p.jerk_weight);
+    if (s.has("false_cue")) six("false_cue", "false_cue_weight", p.false_cue_weight);
+    p.false_cue_margin = s.as("false_cue_margin").optional_number("false_cue_margin", Range::positive()).value_or(p.false_cue_margin);
     p.neutral_position_weight = s.as("neutral_position_weight").number("neutral_position", Range::non_negative());
     p.neutral_velocity_weight = s.as("neutral_velocity_weight").number("neutral_velocity", Range::non_negative());
     p.acceleration_weight = s.as("acceleration_weight").optional_number("acceleration", Range::non_negative()).value_or(0.0);

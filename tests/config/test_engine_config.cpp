@@ -75,8 +75,10 @@ TEST_CASE("config: every shipped engine file loads, and each MPC variant is the 
     CHECK((c.cueing == CueingAlgorithm::Mpc) == mpc);
     if (e.path().filename() == "motioncue_mpc_preview.toml") CHECK(c.mpc.prediction == MpcPrediction::Preview);
     if (e.path().filename() == "motioncue_mpc_oracle.toml") CHECK(c.mpc.horizon_steps() == 400);
+    const bool dead_zone = e.path().filename() == "motioncue_mpc_few_false_cues.toml";
+    CHECK((c.mpc.false_cue_weight[4] == 1e4) == dead_zone);
   }
-  CHECK(engines == 6);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle
+  CHECK(engines == 7);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle, mpc_few_false_cues
 }
 
 // MOTIONCUE_CONFIG_DIR (docs/config.md): the first place the shipped configuration is looked

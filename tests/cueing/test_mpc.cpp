@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "motioncue/cueing/mpc_cueing.hpp"
+#include "motioncue/perception/perception_error.hpp"
 #include "motioncue/tools/omct.hpp"
 #include "support/config_error_support.hpp"
 #include "support/cueing_support.hpp"
@@ -86,6 +87,20 @@ TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("horizon"));
   e = bad("neutral_velocity = 0.05", "");
   CHECK_THAT(e.what(), Catch::Contains("neutral_velocity") && Catch::Contains("missing"));
+  // The false-cue dead-zone: optional (off when absent), six weights, a margin in [0.1, 1].
+  CHECK(c.mpc.false_cue_weight == std::array<double, 6>{0, 0, 0, 0, 0, 0});
+  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [0, 0, 0, 1e4, -1, 0]");
+  CHECK(e.key() == "[mpc.weights] false_cue");
+  CHECK_THAT(e.what(), Catch::Contains("-1"));
+  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [1e4, 1e4]");
+  CHECK(e.key() == "[mpc.weights] false_cue");
+  CHECK_THAT(e.what(), Catch::Contains("at least 6"));
+  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [0, 0, 0, 1e7, 0, 0]");
+  CHECK(e.key() == "[mpc.weights] false_cue");
+  CHECK_THAT(e.what(), Catch::Contains("[0, 1e6]"));
+  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue_margin = 1.5");
+  CHECK(e.key() == "[mpc.weights] false_cue_margin");
+  CHECK_THAT(e.what(), Catch::Contains("1.5") && Catch::Contains("[0.1, 1]"));
 }
 
 TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {
@@ -121,6 +136,58 @@ TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, 
   CHECK(worst_use <= c.mpc.stroke_use_max + 0.01);  // the constraints sit at the block ends
   CHECK(worst_use > 0.5);                          // and the plan does use the stroke
   CHECK(e.mpc()->stats().failed == 0);
+}
+
+namespace {
+
+// A sustained surge (3 m/s² for 6 s, no rotation of the vehicle), the MPC allowed to tilt
+// at 12 °/s: the tilt that cues it makes the driver perceive a pitch rate the vehicle does
+// not have. Returns the scores of the run.
+PerceptionScores sustained_surge(const std::array<double, 6>& false_cue_weight, double* peak_w_y = nullptr) {
+  EngineConfig c = mpc_config();
+  c.mpc.pitch_rate_max = 12.0 * M_PI / 180.0;
+  c.mpc.false_cue_weight = false_cue_weight;
+  Engine e(c);
+  PerceptionErrorScorer scorer(PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0, 0, c.washout.gravity)),
+                               c.dt);
+  double peak = 0.0;
+  for (int i = 1; i <= 10000; ++i) {
+    VehicleState v;
+    v.time = i * c.dt;
+    v.a_IVo_V = v.time > 1.0 && v.time < 7.0 ? Vector3(3.0, 0.0, 0.0) : Vector3::Zero();
+    (void)e.step(v);
+    e.solve_cueing();
+    scorer.add(e.output().perceived_vehicle, e.output().perceived_simulator);
+    peak = std::max(peak, std::abs(e.output().perceived_simulator.w.y()));
+  }
+  if (peak_w_y) *peak_w_y = peak;
+  return scorer.scores();
+}
+
+}  // namespace
+
+TEST_CASE("mpc: the false-cue dead-zone keeps the perceived pitch rate below its threshold", "[mpc][slow]") {
+  // Without the dead-zone the tilt is perceived: a false cue (|s| > δ where the vehicle has
+  // no pitch rate) for a while. With it (1e4 on w_y: nearly a constraint) the perceived pitch
+  // rate stays within the band, 0.9 δ (+ what one block end to the next lets through), and
+  // the surge is still cued: the perceived surge's error less than 1.6x (1.47x).
+  const CanalParams can;
+  const double th = can.threshold(1);
+  double peak_off = 0.0, peak_on = 0.0;
+  const PerceptionScores off = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_off);
+  const PerceptionScores on = sustained_surge({0, 0, 0, 0, 1e4, 0}, &peak_on);
+  const auto& w_off = off.axes[4];
+  const auto& w_on = on.axes[4];
+  WARN("perceived pitch rate: peak " << peak_off * 180 / M_PI << " -> " << peak_on * 180 / M_PI << " deg/s (threshold "
+                                     << th * 180 / M_PI << "), false-cue time " << w_off.false_cue_time << " -> "
+                                     << w_on.false_cue_time << " s; perceived surge rms error " << off.axes[0].rms_error
+                                     << " -> " << on.axes[0].rms_error << " m/s²");
+  REQUIRE(w_off.false_cue_time > 0.5);  // there is something to remove
+  CHECK(w_on.false_cue_time < 0.1 * w_off.false_cue_time);
+  CHECK(peak_on < 1.05 * th);
+  CHECK(peak_off > 1.5 * th);
+  CHECK(on.axes[0].rms_error < 1.6 * off.axes[0].rms_error);
+  CHECK(on.axes[0].rms_error < 0.9 * 3.0);  // still a cue: well below the vehicle's 3 m/s² left uncued
 }
 
 TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command", "[mpc][slow]") {

@@ -43,6 +43,14 @@ struct MpcParams {
   std::array<double, 6> jerk_weight{1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3};
   double terminal_position_weight = 1.0;  ///< the legs' excursion at the horizon's end
   double terminal_velocity_weight = 10.0; ///< the legs' rates at the horizon's end
+  /// Dead-zone ("false cue") weights per axis f_x, f_y, f_z, ω_x, ω_y, ω_z (0: off). Where
+  /// on: at the end of every block from the second step on, what the driver perceives on the
+  /// simulator may go beyond `false_cue_margin` × the axis's threshold only on the side of
+  /// the vehicle's predicted perception (the error index's false-cue test, perception_error
+  /// .hpp); beyond that band a soft row's slack costs this weight × (excess / threshold)²
+  /// per step of the block, on the scale of the perception weight (1e4: nearly a constraint).
+  std::array<double, 6> false_cue_weight{0, 0, 0, 0, 0, 0};
+  double false_cue_margin = 0.9;  ///< the band's half width, in multiples of each threshold
 
   // ---- constraints ------------------------------------------------------------------------
   /// The plan keeps every leg this far inside the guard's usable stroke (m), its speed and
@@ -86,6 +94,8 @@ struct MpcParams {
     for (int k = 0; k < 6; ++k) {
       if (!(p.perception_weight[std::size_t(k)] >= 0.0 && p.perception_weight[std::size_t(k)] <= 1e3))
         return ParamError{"perception_weight", "has " + fmt(p.perception_weight[std::size_t(k)]) + "; each must be in [0, 1000]"};
+      if (!(p.false_cue_weight[std::size_t(k)] >= 0.0 && p.false_cue_weight[std::size_t(k)] <= 1e6))
+        return ParamError{"false_cue_weight", "has " + fmt(p.false_cue_weight[std::size_t(k)]) + "; each must be in [0, 1e6]"};
       if (!(p.jerk_weight[std::size_t(k)] > 0.0 && p.jerk_weight[std::size_t(k)] <= 1e3))
         return ParamError{"jerk_weight", "has " + fmt(p.jerk_weight[std::size_t(k)]) +
                                              "; each must be in (0, 1000] (a zero jerk weight leaves the QP without a unique solution)"};
@@ -101,6 +111,8 @@ struct MpcParams {
       if (!(v >= 0.0 && v <= 1e4)) return ParamError{name, "is " + fmt(v) + "; must be in [0, 10000]"};
     if (!(p.neutral_position_weight + p.terminal_position_weight > 0.0))
       return ParamError{"neutral_position_weight", "and terminal_position_weight are both 0: nothing returns the platform to neutral"};
+    if (!(p.false_cue_margin >= 0.1 && p.false_cue_margin <= 1.0))
+      return ParamError{"false_cue_margin", "is " + fmt(p.false_cue_margin) + " thresholds; must be in [0.1, 1]"};
     if (!(p.stroke_margin >= 0.0 && p.stroke_margin <= 0.05))
       return ParamError{"stroke_margin", "is " + fmt(p.stroke_margin) + " m; must be in [0, 0.05]"};
     if (!(p.leg_velocity_max > 0.0 && std::isfinite(p.leg_velocity_max)))

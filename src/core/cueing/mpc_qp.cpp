@@ -216,6 +216,8 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
       kn.vel = kn.step >= 2;
       kn.len = kn.step >= 3;
       kn.tilt = kn.step >= 2;
+      kn.CyX = Cy_ * X, kn.CyPhi = Cy_ * Phi;
+      kn.steps = p.blocks[std::size_t(next_knot)];
       knots_.push_back(std::move(kn));
       ++next_knot;
     }
@@ -237,7 +239,14 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
                                                         " no stroke around its neutral length"});
   }
   app_lo_ = lo, app_hi_ = hi;
-  for (const Knot& kn : knots_) m_ += int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+  int n_fc = 0;
+  for (int a = 0; a < 6; ++a) {
+    threshold_[std::size_t(a)] = a < 3 ? oto.threshold(a) : can.threshold(a - 3);
+    if (p.false_cue_weight[std::size_t(a)] > 0.0) fc_axes_ |= 1 << a, ++n_fc;
+  }
+  for (const Knot& kn : knots_)
+    m_ += int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt) + n_fc * int(kn.tilt);
+  yv_knot_.assign(6 * knots_.size(), 0.0);
 
   // ---- DAQP ---------------------------------------------------------------------------------------
   Hs_.resize(std::size_t(nU_ * nU_));
@@ -265,6 +274,30 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   double setup_time = 0.0;
   const int flag = setup_daqp(&qp_, &work_, &setup_time);
   if (flag < 0) throw ConfigError(ParamError{"blocks", "the MPC's QP could not be set up (DAQP " + std::to_string(flag) + ")"});
+  if (fc_axes_) {
+    // A false-cue row's slack s costs s²/(2ρ) in DAQP's objective, which is the condensed cost
+    // (½ŨᵀH̃Ũ + f̃ᵀŨ = the sum of the stage costs): for the excess δ = s·n beyond the band
+    // (n: the row's norm in the scaled variables, constant) to cost as w·(δ/θ)² at each of
+    // the block's b steps, ρ = θ²/(2·w·b·n²).
+    rho_l_.assign(std::size_t(m_), 0.0);
+    rho_u_.assign(std::size_t(m_), 0.0);
+    int row = 0;
+    for (const Knot& kn : knots_) {
+      row += int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+      if (!kn.tilt) continue;
+      for (int a = 0; a < 6; ++a) {
+        if (!((fc_axes_ >> a) & 1)) continue;
+        const double th = threshold_[std::size_t(a)];
+        const double n = (kn.CyX.row(a).cwiseProduct(scale_.transpose())).norm();
+        const double rho = n > 1e-12 ? th * th / (2.0 * p.false_cue_weight[std::size_t(a)] * kn.steps * n * n) : 0.0;
+        rho_l_[std::size_t(row)] = rho_u_[std::size_t(row)] = rho;
+        ++row;
+      }
+    }
+    if (!daqp_allocate_soft_weights(&work_) ||
+        daqp_set_soft_weights(&work_, rho_l_.data(), rho_u_.data(), nullptr, nullptr) < 0)
+      throw ConfigError(ParamError{"false_cue_weight", "needs DAQP's per-row soft weights, which this build of DAQP lacks"});
+  }
   setup_ = true;
   x_sol_.assign(std::size_t(nU_), 0.0);
   lam_.assign(std::size_t(m_), 0.0);
@@ -341,12 +374,17 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
   g_vec_.noalias() = F_ * x0_;
   {
     Eigen::Matrix<double, kNv, 1> s = xv_;
+    std::size_t kk = 0;
     for (int k = 0; k < N_; ++k) {
       const Eigen::Map<const Eigen::Matrix<double, 6, 1>> uk(u_pred + 6 * k), uk1(u_pred + 6 * (k + 1));
       const Eigen::Matrix<double, kNv, 1> next = Phiv_ * s + (Gav_ - Gbv_) * uk + Gbv_ * uk1;
       s = next;
       const Eigen::Matrix<double, 6, 1> y = Cv_ * s;
       g_vec_.noalias() += L_[std::size_t(k + 1)] * y;
+      if (kk < knots_.size() && knots_[kk].step == k + 1) {
+        for (int a = 0; a < 6; ++a) yv_knot_[6 * kk + std::size_t(a)] = y[a];
+        ++kk;
+      }
     }
   }
   for (int i = 0; i < nU_; ++i) f_[std::size_t(i)] = scale_[i] * g_vec_[i];
@@ -365,8 +403,8 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
     const double n = (unscaled.cwiseProduct(scale_.transpose())).norm();
     const double inv = n > 1e-12 ? 1.0 / n : 0.0;
     for (int c = 0; c < nU_; ++c) A_[std::size_t(row * nU_ + c)] = unscaled[c] * scale_[c] * inv;
-    bl_[std::size_t(row)] = n > 1e-12 ? lo * inv : -1e30;
-    bu_[std::size_t(row)] = n > 1e-12 ? hi * inv : 1e30;
+    bl_[std::size_t(row)] = n > 1e-12 && lo > -1e30 ? lo * inv : -1e30;  // -1e30, 1e30: no bound
+    bu_[std::size_t(row)] = n > 1e-12 && hi < 1e30 ? hi * inv : 1e30;
     ++row;
   };
   for (int k = 1; k <= N_ && next_knot < knots_.size(); ++k) {
@@ -421,6 +459,17 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
       put(v_row, -p_.roll_rate_max - qd_fix[kRoll], p_.roll_rate_max - qd_fix[kRoll]);
       v_row = kn.SqdX.row(kPitch);
       put(v_row, -p_.pitch_rate_max - qd_fix[kPitch], p_.pitch_rate_max - qd_fix[kPitch]);
+      // No false cue: beyond ±margin·θ the simulator's perceived deviation only on the side
+      // of the vehicle's predicted one (both sides closed while that is within ±θ/10).
+      for (int a = 0; a < 6; ++a) {
+        if (!((fc_axes_ >> a) & 1)) continue;
+        const double th = threshold_[std::size_t(a)];
+        const double v = yv_knot_[6 * (next_knot - 1) + std::size_t(a)];
+        const double s0 = kn.CyPhi.row(a).dot(x0_);
+        const double m = p_.false_cue_margin * th;
+        v_row = kn.CyX.row(a);
+        put(v_row, v < -0.1 * th ? -1e30 : -m - s0, v > 0.1 * th ? 1e30 : m - s0);
+      }
     }
   }
   if (row != m_) return DAQP_EXIT_UNSUPPORTED;  // cannot happen: the layout is fixed at construction

@@ -12,6 +12,7 @@
 //   f = (q̈_x − g·pitch, q̈_y + g·roll, q̈_z),  ω = (roll̇, pitcḣ, yaẇ).
 
 #include <Eigen/Dense>
+#include <array>
 #include <vector>
 
 #include "motioncue/cueing/mpc_cueing.hpp"
@@ -58,7 +59,9 @@ class MpcQp {
     int step;                         // 1..N
     Mat SqX, SqdX, SqddX;             // 6 × nU: q, q̇, q̈ at the knot per unit decision
     Mat SqPhi, SqdPhi, SqddPhi;       // 6 × 33: … per unit initial state
-    bool len, vel, acc, tilt;         // which rows this knot has
+    bool len, vel, acc, tilt;         // which rows this knot has (tilt: also the false-cue rows)
+    Mat CyX, CyPhi;                   // 6 × nU, 6 × 33: the perceived deviations per unit decision / initial state
+    int steps = 1;                    // length of the block this knot ends (steps)
   };
   void head_pose(const double* q, PlatformPose& pose) const noexcept;
   void legs_at(const double* q, const double* qd, const double* qdd, LegVector& L, Matrix6& J, LegVector& bias) noexcept;
@@ -88,6 +91,12 @@ class MpcQp {
   DAQPSettings settings_{};
   bool setup_ = false;
   std::vector<double> x_sol_, lam_;
+  // The false-cue rows (MpcParams::false_cue_weight): their axes (bit a: axis a), the
+  // vehicle's predicted perception at each knot (6 per knot), their soft weights (DAQP's ρ,
+  // 0: settings' rho_soft).
+  int fc_axes_ = 0;
+  std::array<double, 6> threshold_{};
+  std::vector<double> yv_knot_, rho_l_, rho_u_;
   // Scratch.
   Vec g_vec_, x0_, xv_, yref_, U_;
   LegGeometry geo_;
