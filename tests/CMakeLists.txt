@@ -10,6 +10,15 @@ if(MOTIONCUE_SANITIZE AND NOT MOTIONCUE_SANITIZE_SLOW)
   set(_catch_spec TEST_SPEC "~[slow]")
 endif()
 
+# In a fuzzing tree (MOTIONCUE_FUZZ) the test programs' own files get no coverage
+# instrumentation: libFuzzer needs it in the libraries it fuzzes (and fuzz/ turns it back on
+# for the harnesses), not in the unit tests, whose files it made 13 % slower to compile.
+if(MOTIONCUE_FUZZ)
+  get_property(_options DIRECTORY PROPERTY COMPILE_OPTIONS)
+  list(REMOVE_ITEM _options -fsanitize=fuzzer-no-link)
+  set_property(DIRECTORY PROPERTY COMPILE_OPTIONS ${_options})
+endif()
+
 # Shared test support: custom Catch2 main with --random-count, platform helpers.
 add_library(motioncue_test_support STATIC support/main.cpp support/test_support.cpp)
 # The Catch2 runner (Catch2 2.x's implementation, one file) is built without optimisation,
@@ -278,7 +287,9 @@ if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_SANITIZER_BUILD_DIR)
   # Every fuzz harness for a bounded time on its seeds (a crash, a sanitizer finding, a leak or
   # a non-ConfigError exception fails the test; the input is kept under
   # <sanitizer tree>/fuzz/artifacts). MOTIONCUE_FUZZ_SECONDS: the time of each.
-  set(MOTIONCUE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz harness runs in ctest")
+  # 10 s: in CI the eleven harnesses were 220 CPU-s of the suite at 20 s each; the long runs
+  # are scripts/fuzz.sh's (docs/testing.md).
+  set(MOTIONCUE_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz harness runs in ctest")
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/harnesses.cmake)
   foreach(h ${MOTIONCUE_FUZZ_NAMES})
     add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${MOTIONCUE_SANITIZER_BUILD_DIR} ${h}

@@ -5,6 +5,10 @@
 #
 # Each harness's seeds: its corpus/ folder here (crafted cases, committed) and the shipped
 # config/ files it reads. Runs write new inputs into a scratch folder, never into the tree.
+# The harnesses' own files are instrumented for coverage too (tests/ turned it off for the
+# unit-test programs).
+add_compile_options(-fsanitize=fuzzer-no-link)
+
 function(motioncue_fuzz name)
   cmake_parse_arguments(F "" "LOADER" "SOURCES;LIBS;SEEDS" ${ARGN})
   add_executable(fuzz_${name} ${F_SOURCES})
