@@ -269,24 +269,66 @@ TEST_CASE("mpc: a worker thread gives the same commands, to the bit, as solving 
 }
 
 TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[mpc][guard][slow]") {
-  EngineConfig c = mpc_config();
-  Engine e(c);
-  CommandCheck chk = check_for(e);
-  std::mt19937_64 rng(1404);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  VehicleState v;
-  for (int i = 1; i <= 6000; ++i) {
-    v.time = i * c.dt;
-    if (i % 150 == 0) v.a_IVo_V = Vector3(25.0 * u(rng), 25.0 * u(rng), 15.0 * u(rng));
-    if (i % 230 == 0) v.w_IV_V = Vector3(2.0 * u(rng), 2.0 * u(rng), 2.0 * u(rng));
-    if (i % 997 == 0) v.a_IVo_V.x() = std::numeric_limits<double>::quiet_NaN();
-    e.step(v);
-    e.solve_cueing();
-    chk(e.output().legs_command);
-    if (i % 997 == 0) v.a_IVo_V.x() = 0.0;
+  // Both shipped MPCs: the default and the one with the false-cue dead-zone (more rows).
+  for (const char* file : {"motioncue_mpc.toml", "motioncue_mpc_few_false_cues.toml"}) {
+    EngineConfig c = load_engine_config(test::config_dir() / file);
+    c.plant_enabled = false;
+    Engine e(c);
+    CommandCheck chk = check_for(e);
+    std::mt19937_64 rng(1404);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    VehicleState v;
+    for (int i = 1; i <= 6000; ++i) {
+      v.time = i * c.dt;
+      if (i % 150 == 0) v.a_IVo_V = Vector3(25.0 * u(rng), 25.0 * u(rng), 15.0 * u(rng));
+      if (i % 230 == 0) v.w_IV_V = Vector3(2.0 * u(rng), 2.0 * u(rng), 2.0 * u(rng));
+      if (i % 997 == 0) v.a_IVo_V.x() = std::numeric_limits<double>::quiet_NaN();
+      e.step(v);
+      e.solve_cueing();
+      chk(e.output().legs_command);
+      if (i % 997 == 0) v.a_IVo_V.x() = 0.0;
+    }
+    INFO(file << ": " << chk.violations << " violations; MPC failed " << e.mpc()->stats().failed << " of "
+              << e.mpc()->stats().solves);
+    CHECK(chk.violations == 0);
+    CHECK(e.mpc()->stats().failed <= 5);  // the NaN samples are rejected, not planned on (501 of 600 once)
   }
-  INFO(chk.violations << " violations; MPC failed " << e.mpc()->stats().failed);
-  CHECK(chk.violations == 0);
+}
+
+TEST_CASE("engine: a non-finite vehicle sample is rejected; what the driver perceives and the MPC carry on", "[mpc][engine]") {
+  // One NaN sample at 1 s in a smooth drive. The cueing holds its last good sample; the
+  // vestibular models of the vehicle and of the MPC's reference must hold theirs too: once a
+  // NaN entered those filters the perceived vehicle was NaN for the rest of the drive (the
+  // perception scores with it), and every later MPC solve failed, the platform parked at
+  // neutral by the fallback.
+  for (const char* file : {"motioncue.toml", "motioncue_mpc.toml"}) {
+    INFO(file);
+    EngineConfig c = load_engine_config(test::config_dir() / file);
+    c.plant_enabled = false;
+    Engine e(c);
+    long non_finite = 0, rejected = 0, fallback_late = 0;
+    for (int i = 1; i <= 3000; ++i) {
+      VehicleState v;
+      v.time = i * c.dt;
+      v.a_IVo_V = Vector3(2.0 * std::sin(1.5 * v.time), 1.0 * std::sin(0.9 * v.time), 0.0);
+      v.w_IV_V = Vector3(0.0, 0.0, 0.2 * std::sin(0.7 * v.time));
+      if (i == 1000) v.a_IVo_V.y() = std::numeric_limits<double>::quiet_NaN();
+      const EngineStatus s = e.step(v);
+      e.solve_cueing();
+      rejected += (s.flags & kEngineInputRejected) != 0;
+      if (i > 1100) fallback_late += (s.flags & kEngineMpcFallback) != 0;
+      const EngineOutput& o = e.output();
+      non_finite += !(o.perceived_vehicle.f.allFinite() && o.perceived_vehicle.w.allFinite() &&
+                      o.perceived_simulator.f.allFinite() && o.perceived_simulator.w.allFinite() &&
+                      o.legs_command.length.allFinite());
+    }
+    CHECK(rejected == 1);
+    CHECK(non_finite == 0);
+    if (e.mpc()) {
+      CHECK(e.mpc()->stats().failed == 0);
+      CHECK(fallback_late == 0);
+    }
+  }
 }
 
 TEST_CASE("mpc: the unconstrained law is the linear system the OMCT measures (0.5 %, 0.5°)", "[mpc][omct][slow]") {
