@@ -296,7 +296,7 @@ TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[
 }
 
 TEST_CASE("engine: a non-finite vehicle sample is rejected; what the driver perceives and the MPC carry on", "[mpc][engine]") {
-  // One NaN sample at 1 s in a smooth drive. The cueing holds its last good sample; the
+  // One NaN sample at 1 s in a smooth drive, an infinite rate at 2 s. The cueing holds its last good sample; the
   // vestibular models of the vehicle and of the MPC's reference must hold theirs too: once a
   // NaN entered those filters the perceived vehicle was NaN for the rest of the drive (the
   // perception scores with it), and every later MPC solve failed, the platform parked at
@@ -313,6 +313,7 @@ TEST_CASE("engine: a non-finite vehicle sample is rejected; what the driver perc
       v.a_IVo_V = Vector3(2.0 * std::sin(1.5 * v.time), 1.0 * std::sin(0.9 * v.time), 0.0);
       v.w_IV_V = Vector3(0.0, 0.0, 0.2 * std::sin(0.7 * v.time));
       if (i == 1000) v.a_IVo_V.y() = std::numeric_limits<double>::quiet_NaN();
+      if (i == 2000) v.w_IV_V.x() = std::numeric_limits<double>::infinity();
       const EngineStatus s = e.step(v);
       e.solve_cueing();
       rejected += (s.flags & kEngineInputRejected) != 0;
@@ -322,7 +323,8 @@ TEST_CASE("engine: a non-finite vehicle sample is rejected; what the driver perc
                       o.perceived_simulator.f.allFinite() && o.perceived_simulator.w.allFinite() &&
                       o.legs_command.length.allFinite());
     }
-    CHECK(rejected == 1);
+    INFO(rejected << " ticks rejected");
+    CHECK(rejected == 2);  // those two samples, nothing after them
     CHECK(non_finite == 0);
     if (e.mpc()) {
       CHECK(e.mpc()->stats().failed == 0);
