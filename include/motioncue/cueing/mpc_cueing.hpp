@@ -111,6 +111,8 @@ class MpcCueing {
 
   /// The last QP solved, in the solver's scaled variables: min ½xᵀHx + fᵀx subject to
   /// lo ≤ A x ≤ hi (A row-major, rows × variables). For comparing solvers (the benchmark).
+  /// Every row is soft in DAQP; the snapshot has no soft weights, so with the false-cue rows
+  /// on (MpcParams::false_cue_weight) it is a harder problem than the one DAQP solved.
   struct QpSnapshot {
     int n = 0, m = 0;
     std::vector<double> H, f, A, lo, hi;

@@ -294,9 +294,9 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
         ++row;
       }
     }
-    if (!daqp_allocate_soft_weights(&work_) ||
-        daqp_set_soft_weights(&work_, rho_l_.data(), rho_u_.data(), nullptr, nullptr) < 0)
-      throw ConfigError(ParamError{"false_cue_weight", "needs DAQP's per-row soft weights, which this build of DAQP lacks"});
+    if (!daqp_allocate_soft_weights(&work_) || !daqp_set_soft_weights(&work_, rho_l_.data(), rho_u_.data(), nullptr, nullptr))
+      throw ConfigError(ParamError{"false_cue_weight", "needs DAQP's per-row soft weights: this build of DAQP has none, "
+                                                       "or their memory could not be allocated"});
   }
   setup_ = true;
   x_sol_.assign(std::size_t(nU_), 0.0);
@@ -403,8 +403,9 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
     const double n = (unscaled.cwiseProduct(scale_.transpose())).norm();
     const double inv = n > 1e-12 ? 1.0 / n : 0.0;
     for (int c = 0; c < nU_; ++c) A_[std::size_t(row * nU_ + c)] = unscaled[c] * scale_[c] * inv;
-    bl_[std::size_t(row)] = n > 1e-12 && lo > -1e30 ? lo * inv : -1e30;  // -1e30, 1e30: no bound
-    bu_[std::size_t(row)] = n > 1e-12 && hi < 1e30 ? hi * inv : 1e30;
+    // ±1e30: no bound (DAQP_INF); a NaN bound stays NaN (the solve then fails, as it should).
+    bl_[std::size_t(row)] = n > 1e-12 && !(lo <= -1e30) ? lo * inv : -1e30;
+    bu_[std::size_t(row)] = n > 1e-12 && !(hi >= 1e30) ? hi * inv : 1e30;
     ++row;
   };
   for (int k = 1; k <= N_ && next_knot < knots_.size(); ++k) {
