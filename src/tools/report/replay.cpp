@@ -31,6 +31,12 @@ namespace {
 // The list of the files a report wrote, in its folder (see ReplayRecorder::finish).
 constexpr const char* kManifest = ".motioncue-report";
 
+}  // namespace
+
+// The progress line of a long replay. In a named namespace: ReplayRecorder::Impl, a class
+// of external linkage, has one as a member.
+namespace replay_detail {
+
 class Progress {
  public:
   Progress() = default;
@@ -60,7 +66,8 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-}  // namespace
+}  // namespace replay_detail
+using replay_detail::Progress;
 
 ReplayScorer::ReplayScorer(const EngineConfig& c, std::string name)
     : config_(c),
