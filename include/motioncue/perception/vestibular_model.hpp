@@ -67,12 +67,18 @@ class VestibularModel {
       oto_[std::size_t(k)].reset(f(k));
       canal_[std::size_t(k)].reset(0.0);
     }
+    f_in_ = f;
+    w_in_.setZero();
   }
 
+  /// One sample of specific force f (m/s²) and angular rate w (rad/s), head axes. A sample
+  /// with a non-finite value is replaced by the last finite one (after reset(): the rest it
+  /// was reset to): in the filters' states a NaN would stay for the rest of the run.
   const Perceived& step(const Vector3& f, const Vector3& w) noexcept {
+    if (f.allFinite() && w.allFinite()) f_in_ = f, w_in_ = w;
     for (int k = 0; k < 3; ++k) {
-      out_.f(k) = oto_[std::size_t(k)].step(f(k))(0);
-      out_.w(k) = canal_[std::size_t(k)].step(w(k))(0);
+      out_.f(k) = oto_[std::size_t(k)].step(f_in_(k))(0);
+      out_.w(k) = canal_[std::size_t(k)].step(w_in_(k))(0);
     }
     return out_;
   }
@@ -87,6 +93,7 @@ class VestibularModel {
   CanalParams canal_params_;
   std::array<DiscreteLti<2, 1>, 3> oto_;
   std::array<DiscreteLti<3, 1>, 3> canal_;
+  Vector3 f_in_ = Vector3::Zero(), w_in_ = Vector3::Zero();  // the last finite sample
   Perceived out_;
 };
 

@@ -67,10 +67,6 @@ struct Engine::Impl {
   // The MPC's reference: what the driver would perceive of the conditioned input (the cue
   // asked for), so that its prediction's input and its reference are one signal.
   VestibularModel vestibular_cue_;
-  // The last finite inputs of the vehicle's and the cue's vestibular models: a non-finite
-  // sample (which the washout and the MPC reject, holding their last good one) must not
-  // enter those filters, whose states it would poison for the rest of the drive.
-  HeadMotion vestibular_vehicle_in_, vestibular_cue_in_;
   double supply_pressure_;
   AngularAccelerationEstimate angular_acceleration_;  // for samples without one
   InputConditioning conditioning_;
@@ -111,8 +107,6 @@ void Engine::restart_cueing() noexcept {
   impl_->washout_.reset();
   impl_->conditioning_.reset();
   impl_->vestibular_cue_.reset(Vector3(0.0, 0.0, impl_->config_.washout.gravity));
-  impl_->vestibular_cue_in_ = HeadMotion{};
-  impl_->vestibular_cue_in_.f_H = Vector3(0.0, 0.0, impl_->config_.washout.gravity);
   if (impl_->mpc_) impl_->mpc_->reset();
 }
 bool Engine::cueing_solve_pending() const noexcept { return impl_->mpc_ && impl_->mpc_->solve_pending(); }
@@ -163,8 +157,6 @@ void Engine::Impl::reset_at(const LegVector& lengths) noexcept {
   vestibular_vehicle_.reset(f_rest);
   vestibular_simulator_.reset(f_rest);
   vestibular_cue_.reset(f_rest);
-  vestibular_vehicle_in_ = vestibular_cue_in_ = HeadMotion{};
-  vestibular_vehicle_in_.f_H = vestibular_cue_in_.f_H = f_rest;
   angular_acceleration_.reset();
   conditioning_.reset();
   guard_ticks_ = 0;
@@ -346,13 +338,11 @@ void Engine::Impl::finish_tick() noexcept {
 
   // What the driver perceives, in the vehicle and on the simulator.
   out_.simulator_head = simulator_head_motion(out_.actual, config_.washout.p_PoH_P, g);
-  const auto finite = [](const HeadMotion& h) { return h.f_H.allFinite() && h.w_H.allFinite(); };
-  if (finite(out_.vehicle_head)) vestibular_vehicle_in_ = out_.vehicle_head;
-  out_.perceived_vehicle = vestibular_vehicle_.step(vestibular_vehicle_in_.f_H, vestibular_vehicle_in_.w_H);
+  // (A non-finite vehicle sample: the vestibular models hold their last finite input.)
+  out_.perceived_vehicle = vestibular_vehicle_.step(out_.vehicle_head.f_H, out_.vehicle_head.w_H);
   out_.perceived_simulator = vestibular_simulator_.step(out_.simulator_head.f_H, out_.simulator_head.w_H);
   if (mpc_ && cueing_) {
-    if (finite(out_.cue_input)) vestibular_cue_in_ = out_.cue_input;
-    vestibular_cue_.step(vestibular_cue_in_.f_H, vestibular_cue_in_.w_H);
+    vestibular_cue_.step(out_.cue_input.f_H, out_.cue_input.w_H);
     mpc_->end_tick(out_.tick, vestibular_cue_, vestibular_simulator_);
   }
 }
