@@ -89,18 +89,19 @@ TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("neutral_velocity") && Catch::Contains("missing"));
   // The false-cue dead-zone: optional (off when absent), six weights, a margin in [0.1, 1].
   CHECK(c.mpc.false_cue_weight == std::array<double, 6>{0, 0, 0, 0, 0, 0});
-  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [0, 0, 0, 1e4, -1, 0]");
-  CHECK(e.key() == "[mpc.weights] false_cue");
-  CHECK_THAT(e.what(), Catch::Contains("-1"));
-  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [1e4, 1e4]");
-  CHECK(e.key() == "[mpc.weights] false_cue");
-  CHECK_THAT(e.what(), Catch::Contains("at least 6"));
-  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue = [0, 0, 0, 1e7, 0, 0]");
-  CHECK(e.key() == "[mpc.weights] false_cue");
-  CHECK_THAT(e.what(), Catch::Contains("[0, 1e6]"));
-  e = bad("terminal_velocity = 10.0", "terminal_velocity = 10.0\nfalse_cue_margin = 1.5");
-  CHECK(e.key() == "[mpc.weights] false_cue_margin");
-  CHECK_THAT(e.what(), Catch::Contains("1.5") && Catch::Contains("[0.1, 1]"));
+  struct Case {
+    const char* line;  // added after terminal_velocity
+    const char* key;
+    const char* says;
+  };
+  for (const Case& k : {Case{"false_cue = [0, 0, 0, 1e4, -1, 0]", "false_cue", "-1"},
+                        Case{"false_cue = [1e4, 1e4]", "false_cue", "at least 6"},
+                        Case{"false_cue = [0, 0, 0, 1e7, 0, 0]", "false_cue", "[0, 1e6]"},
+                        Case{"false_cue_margin = 1.5", "false_cue_margin", "is 1.5 thresholds; must be in [0.1, 1]"}}) {
+    e = bad("terminal_velocity = 10.0", std::string("terminal_velocity = 10.0\n") + k.line);
+    CHECK(e.key() == std::string("[mpc.weights] ") + k.key);
+    CHECK_THAT(e.what(), Catch::Contains(k.says));
+  }
 }
 
 TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {

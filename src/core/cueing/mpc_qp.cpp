@@ -154,9 +154,9 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   const OtolithParams oto;
   const CanalParams can;
   Mat W = Mat::Zero(6, 6);
-  for (int a = 0; a < 3; ++a) {
-    W(a, a) = p.perception_weight[std::size_t(a)] / (oto.threshold(a) * oto.threshold(a));
-    W(3 + a, 3 + a) = p.perception_weight[std::size_t(3 + a)] / (can.threshold(a) * can.threshold(a));
+  for (int a = 0; a < 6; ++a) {
+    threshold_[std::size_t(a)] = a < 3 ? oto.threshold(a) : can.threshold(a - 3);
+    W(a, a) = p.perception_weight[std::size_t(a)] / (threshold_[std::size_t(a)] * threshold_[std::size_t(a)]);
   }
   // The legs' Jacobian with respect to the head coordinates at neutral: the neutral-return
   // terms weigh each coordinate by the stroke it costs.
@@ -239,13 +239,14 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
                                                         " no stroke around its neutral length"});
   }
   app_lo_ = lo, app_hi_ = hi;
+  // Rows per knot: the legs' (length, speed, approach line, acceleration), the two tilt
+  // rates, then one per false-cue axis.
+  const auto limit_rows = [](const Knot& kn) {
+    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+  };
   int n_fc = 0;
-  for (int a = 0; a < 6; ++a) {
-    threshold_[std::size_t(a)] = a < 3 ? oto.threshold(a) : can.threshold(a - 3);
-    if (p.false_cue_weight[std::size_t(a)] > 0.0) fc_axes_ |= 1 << a, ++n_fc;
-  }
-  for (const Knot& kn : knots_)
-    m_ += int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt) + n_fc * int(kn.tilt);
+  for (double w : p.false_cue_weight) n_fc += w > 0.0;
+  for (const Knot& kn : knots_) m_ += limit_rows(kn) + n_fc * int(kn.tilt);
   yv_knot_.assign(6 * knots_.size(), 0.0);
 
   // ---- DAQP ---------------------------------------------------------------------------------------
@@ -274,7 +275,7 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   double setup_time = 0.0;
   const int flag = setup_daqp(&qp_, &work_, &setup_time);
   if (flag < 0) throw ConfigError(ParamError{"blocks", "the MPC's QP could not be set up (DAQP " + std::to_string(flag) + ")"});
-  if (fc_axes_) {
+  if (n_fc > 0) {
     // A false-cue row's slack s costs s²/(2ρ) in DAQP's objective, which is the condensed cost
     // (½ŨᵀH̃Ũ + f̃ᵀŨ = the sum of the stage costs): for the excess δ = s·n beyond the band
     // (n: the row's norm in the scaled variables, constant) to cost as w·(δ/θ)² at each of
@@ -283,10 +284,10 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
     rho_u_.assign(std::size_t(m_), 0.0);
     int row = 0;
     for (const Knot& kn : knots_) {
-      row += int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+      row += limit_rows(kn);
       if (!kn.tilt) continue;
       for (int a = 0; a < 6; ++a) {
-        if (!((fc_axes_ >> a) & 1)) continue;
+        if (!(p.false_cue_weight[std::size_t(a)] > 0.0)) continue;
         const double th = threshold_[std::size_t(a)];
         const double n = (kn.CyX.row(a).cwiseProduct(scale_.transpose())).norm();
         const double rho = n > 1e-12 ? th * th / (2.0 * p.false_cue_weight[std::size_t(a)] * kn.steps * n * n) : 0.0;
@@ -463,7 +464,7 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
       // No false cue: beyond ±margin·θ the simulator's perceived deviation only on the side
       // of the vehicle's predicted one (both sides closed while that is within ±θ/10).
       for (int a = 0; a < 6; ++a) {
-        if (!((fc_axes_ >> a) & 1)) continue;
+        if (!(p_.false_cue_weight[std::size_t(a)] > 0.0)) continue;
         const double th = threshold_[std::size_t(a)];
         const double v = yv_knot_[6 * (next_knot - 1) + std::size_t(a)];
         const double s0 = kn.CyPhi.row(a).dot(x0_);

@@ -91,10 +91,9 @@ class MpcQp {
   DAQPSettings settings_{};
   bool setup_ = false;
   std::vector<double> x_sol_, lam_;
-  // The false-cue rows (MpcParams::false_cue_weight): their axes (bit a: axis a), the
+  // The false-cue rows (MpcParams::false_cue_weight > 0): the perception thresholds, the
   // vehicle's predicted perception at each knot (6 per knot), their soft weights (DAQP's ρ,
   // 0: settings' rho_soft).
-  int fc_axes_ = 0;
   std::array<double, 6> threshold_{};
   std::vector<double> yv_knot_, rho_l_, rho_u_;
   // Scratch.
