@@ -110,7 +110,8 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
   }
   {
     auto s = f.section("mpc.weights", {"perception", "neutral_position", "neutral_velocity", "acceleration", "jerk",
-                                       "terminal_position", "terminal_velocity", "false_cue", "false_cue_margin"});
+                                       "terminal_position", "terminal_velocity", "false_cue", "false_cue_margin",
+                                       "perceived_rate_error"});
     const auto six = [&](const char* key, const char* field, std::array<double, 6>& out) {
       const std::vector<double> v = s.as(field).numbers(key, 6, Range::non_negative());
       if (v.size() != 6)
@@ -121,6 +122,11 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     six("jerk", "jerk_weight", p.jerk_weight);
     if (s.has("false_cue")) six("false_cue", "false_cue_weight", p.false_cue_weight);
     p.false_cue_margin = s.as("false_cue_margin").optional_number("false_cue_margin", Range::positive()).value_or(p.false_cue_margin);
+    if (s.has("perceived_rate_error")) {
+      const std::vector<double> v = s.as("perceived_rate_error_weight").numbers("perceived_rate_error", 3, Range::non_negative());
+      if (v.size() != 3) s.fail("perceived_rate_error", "has " + std::to_string(v.size()) + " values; must have 3 (x, y, z)");
+      for (int k = 0; k < 3; ++k) p.perceived_rate_error_weight[std::size_t(k)] = v[std::size_t(k)];
+    }
     p.neutral_position_weight = s.as("neutral_position_weight").number("neutral_position", Range::non_negative());
     p.neutral_velocity_weight = s.as("neutral_velocity_weight").number("neutral_velocity", Range::non_negative());
     p.acceleration_weight = s.as("acceleration_weight").optional_number("acceleration", Range::non_negative()).value_or(0.0);
@@ -130,7 +136,7 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
   {
     auto s = f.section("mpc.limits", {"stroke_margin_m", "leg_velocity_max_mps", "leg_acceleration_max_mps2",
                                       "approach_rate_per_s", "stroke_use_max", "roll_rate_max_degps",
-                                      "pitch_rate_max_degps"});
+                                      "pitch_rate_max_degps", "perceived_rate_error_max_degps"});
     p.stroke_margin = s.number("stroke_margin_m", Range::non_negative());
     p.leg_velocity_max = s.number("leg_velocity_max_mps", Range::positive());
     p.leg_acceleration_max = s.number("leg_acceleration_max_mps2", Range::positive());
@@ -138,6 +144,13 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     p.stroke_use_max = s.number("stroke_use_max", Range::positive());
     p.roll_rate_max = s.as("roll_rate_max").number("roll_rate_max_degps", Range::positive()) * kDeg;
     p.pitch_rate_max = s.as("pitch_rate_max").number("pitch_rate_max_degps", Range::positive()) * kDeg;
+    if (s.has("perceived_rate_error_max_degps")) {
+      const std::vector<double> v =
+          s.as("perceived_rate_error_max").numbers("perceived_rate_error_max_degps", 3, Range::non_negative());
+      if (v.size() != 3)
+        s.fail("perceived_rate_error_max_degps", "has " + std::to_string(v.size()) + " values; must have 3 (x, y, z; 0: no cap)");
+      for (int k = 0; k < 3; ++k) p.perceived_rate_error_max[std::size_t(k)] = v[std::size_t(k)] * kDeg;
+    }
   }
   read_reference(f, reference, gravity_given, /*frame=*/false);
   if (auto e = WashoutParams::validate(reference)) f.fail_field(*e);

@@ -102,6 +102,22 @@ TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named w
     CHECK(e.key() == std::string("[mpc.weights] ") + k.key);
     CHECK_THAT(e.what(), Catch::Contains(k.says));
   }
+  // The perceived angular-rate caps: three values, each 0 (none) or 0.5 to 57.3 °/s; their weight.
+  CHECK(c.mpc.perceived_rate_error_max[1] == Approx(6.8 * M_PI / 180.0));
+  const std::string caps = "perceived_rate_error_max_degps = [6.8, 6.8, 6.8]";
+  for (const Case& k : {Case{"perceived_rate_error_max_degps = [6.8, 6.8]", "[mpc.limits] perceived_rate_error_max_degps", "at least 3"},
+                        Case{"perceived_rate_error_max_degps = [0.2, 6.8, 6.8]", "[mpc.limits] perceived_rate_error_max_degps",
+                             "0.2 deg/s; each must be 0 (no cap) or in [0.5, 57.3]"},
+                        Case{"perceived_rate_error_max_degps = [6.8, -1, 0]", "[mpc.limits] perceived_rate_error_max_degps", "-1"}}) {
+    e = bad(caps, k.line);
+    CHECK(e.key() == k.key);
+    CHECK_THAT(e.what(), Catch::Contains(k.says));
+  }
+  e = bad("perceived_rate_error = [1e4, 1e4, 1e4]", "perceived_rate_error = [1e4, 2e6, 1e4]");
+  CHECK(e.key() == "[mpc.weights] perceived_rate_error");
+  CHECK_THAT(e.what(), Catch::Contains("[0, 1e6]"));
+  e = bad("perceived_rate_error = [1e4, 1e4, 1e4]", "perceived_rate_error = 1e4");
+  CHECK(e.key() == "[mpc.weights] perceived_rate_error");
 }
 
 TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {
@@ -144,24 +160,37 @@ namespace {
 // A sustained surge (3 m/s² for 6 s, no rotation of the vehicle), the MPC allowed to tilt
 // at 12 °/s: the tilt that cues it makes the driver perceive a pitch rate the vehicle does
 // not have. Returns the scores of the run.
-PerceptionScores sustained_surge(const std::array<double, 6>& false_cue_weight, double* peak_w_y = nullptr) {
+PerceptionScores sustained_surge(const std::array<double, 6>& false_cue_weight, double* peak_w_y = nullptr,
+                                 const std::array<double, 3>& perceived_rate_cap = {0, 0, 0}, double pitch_rate_max_degps = 12.0,
+                                 double pitch_rate_degps = 0.0, double* peak_vehicle_w_y = nullptr) {
   EngineConfig c = mpc_config();
-  c.mpc.pitch_rate_max = 12.0 * M_PI / 180.0;
+  c.mpc.pitch_rate_max = pitch_rate_max_degps * M_PI / 180.0;
   c.mpc.false_cue_weight = false_cue_weight;
+  c.mpc.perceived_rate_error_max = perceived_rate_cap;
   Engine e(c);
   PerceptionErrorScorer scorer(PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0, 0, c.washout.gravity)),
                                c.dt);
-  double peak = 0.0;
+  double peak = 0.0, peak_vehicle = 0.0;
   for (int i = 1; i <= 10000; ++i) {
     VehicleState v;
     v.time = i * c.dt;
     v.a_IVo_V = v.time > 1.0 && v.time < 7.0 ? Vector3(3.0, 0.0, 0.0) : Vector3::Zero();
+    // Optionally the vehicle pitches too, smoothly (a rate step cannot be followed by any
+    // causal cue: the simulator's rate is continuous): up with a half sine of the given peak
+    // rate over 1.5 s, then back.
+    const double q = pitch_rate_degps * M_PI / 180.0;
+    const double up = v.time > 2.0 && v.time < 3.5 ? std::sin(M_PI * (v.time - 2.0) / 1.5) : 0.0;
+    const double down = v.time > 4.0 && v.time < 5.5 ? std::sin(M_PI * (v.time - 4.0) / 1.5) : 0.0;
+    v.w_IV_V = Vector3(0.0, q * (up - down), 0.0);
     (void)e.step(v);
     e.solve_cueing();
     scorer.add(e.output().perceived_vehicle, e.output().perceived_simulator);
-    peak = std::max(peak, std::abs(e.output().perceived_simulator.w.y()));
+    // The peak of the perceived pitch rate's error (with the vehicle not pitching, the rate itself).
+    peak = std::max(peak, std::abs(e.output().perceived_simulator.w.y() - e.output().perceived_vehicle.w.y()));
+    peak_vehicle = std::max(peak_vehicle, std::abs(e.output().perceived_vehicle.w.y()));
   }
   if (peak_w_y) *peak_w_y = peak;
+  if (peak_vehicle_w_y) *peak_vehicle_w_y = peak_vehicle;
   return scorer.scores();
 }
 
@@ -189,6 +218,35 @@ TEST_CASE("mpc: the false-cue dead-zone keeps the perceived pitch rate below its
   CHECK(peak_off > 1.5 * th);
   CHECK(on.axes[0].rms_error < 1.6 * off.axes[0].rms_error);
   CHECK(on.axes[0].rms_error < 0.9 * 3.0);  // still a cue: well below the vehicle's 3 m/s² left uncued
+}
+
+TEST_CASE("mpc: the perceived angular-rate cap holds the perceived pitch-rate error, about the vehicle's", "[mpc][slow]") {
+  // The sustained surge with the plan's pitch rate allowed up to 20 °/s: uncapped, the MPC
+  // tilts fast and the driver perceives a pitch rate the vehicle does not have well beyond
+  // 4 °/s. With the cap [0, 4, 0] °/s the perceived error stays at the cap (+ what passes
+  // between the plan's block ends and the linearisation: 10 %), and the surge is still cued.
+  const double cap = 4.0 * M_PI / 180.0;
+  double peak_free = 0.0, peak_cap = 0.0;
+  const PerceptionScores free = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_free, {0, 0, 0}, 20.0);
+  const PerceptionScores capped = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_cap, {0, cap, 0}, 20.0);
+  WARN("perceived pitch-rate error, peak: " << peak_free * 180 / M_PI << " -> " << peak_cap * 180 / M_PI
+                                            << " deg/s (cap 4); perceived surge rms error " << free.axes[0].rms_error << " -> "
+                                            << capped.axes[0].rms_error << " m/s²");
+  CHECK(peak_free > 1.5 * cap);  // there is something to hold
+  CHECK(peak_cap < 1.1 * cap);
+  CHECK(capped.axes[0].rms_error < 0.9 * 3.0);  // still a cue
+  // The cap is about the vehicle's perception, not about rest: with the vehicle pitching at
+  // up to 6 °/s (perceived well beyond the cap) the error still stays at the cap, so the
+  // simulator follows the vehicle's pitch at least that far (about rest, the error would
+  // reach the vehicle's perceived peak). It follows no farther: a pitch tilts gravity into a
+  // false surge cue, which weighs more.
+  double peak_err = 0.0, peak_vehicle = 0.0;
+  (void)sustained_surge({0, 0, 0, 0, 0, 0}, &peak_err, {0, cap, 0}, 20.0, 6.0, &peak_vehicle);
+  WARN("vehicle pitching at up to 6 deg/s (perceived peak " << peak_vehicle * 180 / M_PI
+                                                              << " deg/s): perceived pitch-rate error peak "
+                                                              << peak_err * 180 / M_PI << " deg/s");
+  REQUIRE(peak_vehicle > 1.3 * cap);
+  CHECK(peak_err < 1.1 * cap);
 }
 
 TEST_CASE("mpc: late, failed and non-finite solves end in a smooth, safe command", "[mpc][slow]") {

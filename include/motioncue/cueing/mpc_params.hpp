@@ -51,6 +51,11 @@ struct MpcParams {
   /// per step of the block, on the scale of the perception weight (1e4: nearly a constraint).
   std::array<double, 6> false_cue_weight{0, 0, 0, 0, 0, 0};
   double false_cue_margin = 0.9;  ///< the band's half width, in multiples of each threshold
+  /// Weights of an excess beyond the perceived angular-rate caps (`perceived_rate_error_max`)
+  /// about x, y, z, as the false-cue weights: weight × (excess / threshold)² per step; 0: that
+  /// cap is as hard as the plan's other limits (a cap that cannot be kept then competes with
+  /// the stroke's rows).
+  std::array<double, 3> perceived_rate_error_weight{0, 0, 0};
 
   // ---- constraints ------------------------------------------------------------------------
   /// The plan keeps every leg this far inside the guard's usable stroke (m), its speed and
@@ -65,6 +70,12 @@ struct MpcParams {
   /// Roll and pitch rate limits of the plan (rad/s): perception thresholds for tilt.
   double roll_rate_max = 3.5 * M_PI / 180.0;
   double pitch_rate_max = 7.0 * M_PI / 180.0;
+  /// Caps on the perceived angular-rate error about x, y, z (rad/s; 0: none): at the end of
+  /// every block from the second step on, what the driver perceives on the simulator (the
+  /// canal model along the plan) stays within this of the vehicle's predicted perception.
+  /// This bounds the error the evaluation's guardrail measures (peak perceived angular-rate
+  /// error) where the tilt rates above bound only its cause.
+  std::array<double, 3> perceived_rate_error_max{0, 0, 0};
 
   // ---- execution --------------------------------------------------------------------------
   /// Iteration cap of one QP solve; a solve that reaches it has failed.
@@ -111,6 +122,8 @@ struct MpcParams {
       if (!(v >= 0.0 && v <= 1e4)) return ParamError{name, "is " + fmt(v) + "; must be in [0, 10000]"};
     if (!(p.neutral_position_weight + p.terminal_position_weight > 0.0))
       return ParamError{"neutral_position_weight", "and terminal_position_weight are both 0: nothing returns the platform to neutral"};
+    for (double w : p.perceived_rate_error_weight)
+      if (!(w >= 0.0 && w <= 1e6)) return ParamError{"perceived_rate_error_weight", "has " + fmt(w) + "; each must be in [0, 1e6]"};
     if (!(p.false_cue_margin >= 0.1 && p.false_cue_margin <= 1.0))
       return ParamError{"false_cue_margin", "is " + fmt(p.false_cue_margin) + " thresholds; must be in [0.1, 1]"};
     if (!(p.stroke_margin >= 0.0 && p.stroke_margin <= 0.05))
@@ -127,6 +140,11 @@ struct MpcParams {
       return ParamError{"roll_rate_max", "is " + fmt(p.roll_rate_max * 180 / M_PI) + " deg/s; must be in (0, 57.3]"};
     if (!(p.pitch_rate_max > 0.0 && p.pitch_rate_max <= 1.0))
       return ParamError{"pitch_rate_max", "is " + fmt(p.pitch_rate_max * 180 / M_PI) + " deg/s; must be in (0, 57.3]"};
+    for (int k = 0; k < 3; ++k)
+      if (!(p.perceived_rate_error_max[std::size_t(k)] == 0.0 ||
+            (p.perceived_rate_error_max[std::size_t(k)] >= 0.5 * M_PI / 180.0 && p.perceived_rate_error_max[std::size_t(k)] <= 1.0)))
+        return ParamError{"perceived_rate_error_max", "has " + fmt(p.perceived_rate_error_max[std::size_t(k)] * 180 / M_PI) +
+                                                          " deg/s; each must be 0 (no cap) or in [0.5, 57.3]"};
     if (!(p.max_iterations >= 10 && p.max_iterations <= 100000))
       return ParamError{"max_iterations", "is " + std::to_string(p.max_iterations) + "; must be in [10, 100000]"};
     return std::nullopt;

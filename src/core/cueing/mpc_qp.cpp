@@ -240,9 +240,11 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   }
   app_lo_ = lo, app_hi_ = hi;
   // Rows per knot: the legs' (length, speed, approach line, acceleration), the two tilt
-  // rates, then one per false-cue axis.
-  const auto limit_rows = [](const Knot& kn) {
-    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+  // rates, one per capped perceived-rate axis, then one per false-cue axis.
+  int n_pe = 0;
+  for (double c : p.perceived_rate_error_max) n_pe += c > 0.0;
+  const auto limit_rows = [n_pe](const Knot& kn) {
+    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + (2 + n_pe) * int(kn.tilt);
   };
   int n_fc = 0;
   for (double w : p.false_cue_weight) n_fc += w > 0.0;
@@ -275,29 +277,41 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   double setup_time = 0.0;
   const int flag = setup_daqp(&qp_, &work_, &setup_time);
   if (flag < 0) throw ConfigError(ParamError{"blocks", "the MPC's QP could not be set up (DAQP " + std::to_string(flag) + ")"});
-  if (n_fc > 0) {
+  bool pe_soft = false;
+  for (int a = 0; a < 3; ++a) pe_soft |= p.perceived_rate_error_max[std::size_t(a)] > 0.0 && p.perceived_rate_error_weight[std::size_t(a)] > 0.0;
+  if (n_fc > 0 || pe_soft) {
     // A false-cue row's slack s costs s²/(2ρ) in DAQP's objective, which is the condensed cost
     // (½ŨᵀH̃Ũ + f̃ᵀŨ = the sum of the stage costs): for the excess δ = s·n beyond the band
     // (n: the row's norm in the scaled variables, constant) to cost as w·(δ/θ)² at each of
-    // the block's b steps, ρ = θ²/(2·w·b·n²).
+    // the block's b steps, ρ = θ²/(2·w·b·n²). The same for a perceived-rate cap's row when
+    // it has a weight (else it keeps the hard rows' ρ: 0 selects settings_.rho_soft).
     rho_l_.assign(std::size_t(m_), 0.0);
     rho_u_.assign(std::size_t(m_), 0.0);
+    const auto rho_of = [&](const Knot& kn, int a, double w) {
+      const double th = threshold_[std::size_t(a)];
+      const double n = (kn.CyX.row(a).cwiseProduct(scale_.transpose())).norm();
+      return n > 1e-12 ? th * th / (2.0 * w * kn.steps * n * n) : 0.0;
+    };
     int row = 0;
     for (const Knot& kn : knots_) {
-      row += limit_rows(kn);
+      row += limit_rows(kn) - n_pe * int(kn.tilt);
       if (!kn.tilt) continue;
+      for (int a = 0; a < 3; ++a) {
+        if (!(p.perceived_rate_error_max[std::size_t(a)] > 0.0)) continue;
+        if (p.perceived_rate_error_weight[std::size_t(a)] > 0.0)
+          rho_l_[std::size_t(row)] = rho_u_[std::size_t(row)] = rho_of(kn, 3 + a, p.perceived_rate_error_weight[std::size_t(a)]);
+        ++row;
+      }
       for (int a = 0; a < 6; ++a) {
         if (!(p.false_cue_weight[std::size_t(a)] > 0.0)) continue;
-        const double th = threshold_[std::size_t(a)];
-        const double n = (kn.CyX.row(a).cwiseProduct(scale_.transpose())).norm();
-        const double rho = n > 1e-12 ? th * th / (2.0 * p.false_cue_weight[std::size_t(a)] * kn.steps * n * n) : 0.0;
-        rho_l_[std::size_t(row)] = rho_u_[std::size_t(row)] = rho;
+        rho_l_[std::size_t(row)] = rho_u_[std::size_t(row)] = rho_of(kn, a, p.false_cue_weight[std::size_t(a)]);
         ++row;
       }
     }
     if (!daqp_allocate_soft_weights(&work_) || !daqp_set_soft_weights(&work_, rho_l_.data(), rho_u_.data(), nullptr, nullptr))
-      throw ConfigError(ParamError{"false_cue_weight", "needs DAQP's per-row soft weights: this build of DAQP has none, "
-                                                       "or their memory could not be allocated"});
+      throw ConfigError(ParamError{n_fc > 0 ? "false_cue_weight" : "perceived_rate_error_weight",
+                                   "needs DAQP's per-row soft weights: this build of DAQP has none, "
+                                   "or their memory could not be allocated"});
   }
   setup_ = true;
   x_sol_.assign(std::size_t(nU_), 0.0);
@@ -461,6 +475,15 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
       put(v_row, -p_.roll_rate_max - qd_fix[kRoll], p_.roll_rate_max - qd_fix[kRoll]);
       v_row = kn.SqdX.row(kPitch);
       put(v_row, -p_.pitch_rate_max - qd_fix[kPitch], p_.pitch_rate_max - qd_fix[kPitch]);
+      // The perceived angular-rate error within its caps, about the vehicle's predicted perception.
+      for (int a = 0; a < 3; ++a) {
+        const double cap = p_.perceived_rate_error_max[std::size_t(a)];
+        if (!(cap > 0.0)) continue;
+        const double v = yv_knot_[6 * (next_knot - 1) + std::size_t(3 + a)];
+        const double s0 = kn.CyPhi.row(3 + a).dot(x0_);
+        v_row = kn.CyX.row(3 + a);
+        put(v_row, v - cap - s0, v + cap - s0);
+      }
       // No false cue: beyond ±margin·θ the simulator's perceived deviation only on the side
       // of the vehicle's predicted one (both sides closed while that is within ±θ/10).
       for (int a = 0; a < 6; ++a) {
