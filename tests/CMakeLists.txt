@@ -5,9 +5,11 @@ include(Catch)
 # (the CVODE plant ran 70x slower: two of its three end-to-end tests) -- are not registered unless
 # MOTIONCUE_SANITIZE_SLOW is ON (docs/testing.md): the short ones reach the same code.
 option(MOTIONCUE_SANITIZE_SLOW "In a sanitizer tree, also register the [slow] Catch2 tests" OFF)
-set(_catch_spec "")
+# -w NoTests: a ctest entry whose name matches no test case fails instead of passing with
+# nothing run (a ';' in a TEST_CASE's name split it in two, and both halves "passed").
+set(_catch_spec EXTRA_ARGS -w NoTests)
 if(MOTIONCUE_SANITIZE AND NOT MOTIONCUE_SANITIZE_SLOW)
-  set(_catch_spec TEST_SPEC "~[slow]")
+  set(_catch_spec TEST_SPEC "~[slow]" EXTRA_ARGS -w NoTests)
 endif()
 
 # In a fuzzing tree (MOTIONCUE_FUZZ) the test programs' own files get no coverage

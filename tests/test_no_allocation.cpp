@@ -125,7 +125,7 @@ TEST_CASE("an engine tick never allocates and prints nothing (CVODE, fixed-step 
   }
 }
 
-TEST_CASE("an engine tick with the MPC never allocates; its solves neither, after the first", "[alloc][engine][mpc]") {
+TEST_CASE("an engine tick with the MPC never allocates, its solves neither, after the first", "[alloc][engine][mpc]") {
   // The 1 kHz side (playing plans, switching them, posting requests) must not allocate.
   // The solve is not real-time (a worker thread or between ticks offline), but it has its
   // workspace from construction: counted too, after a warm-up, and reported.

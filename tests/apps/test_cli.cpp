@@ -132,7 +132,7 @@ TEST_CASE("cli: platform ik | fk on 300 random poses across the whole workspace,
   CHECK(wrong == 0);
 }
 
-TEST_CASE("cli: fk and id flag poses outside the workspace; ik refuses an absurd pose", "[cli]") {
+TEST_CASE("cli: fk and id flag poses outside the workspace, ik refuses an absurd pose", "[cli]") {
   test::TempDir dir;
   // All legs at 1.0 m, below the 1.30 m minimum: a pose exists, but not on this platform.
   const Run fk = run("platform fk", "leg1_length_m,leg2_length_m,leg3_length_m,leg4_length_m,leg5_length_m,leg6_length_m\n"

@@ -60,7 +60,7 @@ TEST_CASE("replay: a scenario of a day, or a CSV spanning one, exits 2 at once n
   CHECK_FALSE(fs::exists(dir.path / "c"));
 }
 
-TEST_CASE("replay --lcm-log: a crafted header exits 2 with the byte offset (was SIGSEGV); no commands exits 2 with no folder",
+TEST_CASE("replay --lcm-log: a crafted header exits 2 with the byte offset (was SIGSEGV), no commands exits 2 with no folder",
           "[replay][hardening]") {
   test::TempDir dir;
   const fs::path bad = dir.path / "crafted.lcm";

@@ -98,7 +98,7 @@ TEST_CASE("config: MOTIONCUE_CONFIG_DIR points default_engine_config_path() at a
   CHECK(std::filesystem::exists(default_engine_config_path()));
 }
 
-TEST_CASE("engine config: [input_conditioning] reaches the engine; bad values name the file, line and key",
+TEST_CASE("engine config: [input_conditioning] reaches the engine, bad values name the file, line and key",
           "[config][input_conditioning]") {
   const EngineConfig c = load_engine_config(test::config_dir() / "motioncue.toml");
   CHECK(c.input.fade_in == 1.0);

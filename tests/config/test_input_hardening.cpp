@@ -47,7 +47,7 @@ ConfigError csv_error(const std::string& text, double dt, const DriveLimits& lim
 }
 }  // namespace
 
-TEST_CASE("csv: a subnormal cell is a number; an overflowing one is refused, an underflowing one is 0", "[csv][hardening]") {
+TEST_CASE("csv: a subnormal cell is a number, an overflowing one is refused, an underflowing one is 0", "[csv][hardening]") {
   const auto t = read_csv_text("a\n1e-310\n-4.9e-324\n1e-400\n2.2250738585072014e-308\n1e400\n");
   CHECK(t.number(0, 0) == 1e-310);  // strtod's ERANGE on a subnormal was "not a number"
   CHECK(std::fpclassify(t.number(0, 0)) == FP_SUBNORMAL);

@@ -102,7 +102,7 @@ TEST_CASE("vehicle CSV: exactly one of the two column sets", "[config][vehicle_c
   CHECK_THAT(error_of(p), Catch::Contains("fz_mps2"));
 }
 
-TEST_CASE("vehicle CSV: irregular time stamps interpolate; duplicates, steps back and long gaps name the line",
+TEST_CASE("vehicle CSV: irregular time stamps interpolate, duplicates, steps back and long gaps name the line",
           "[config][vehicle_csv]") {
   test::TempDir dir;
   const fs::path p = dir.path / "d.csv";

@@ -240,7 +240,7 @@ TEST_CASE("absurd magnitudes are limited and reported", "[washout][badinput]") {
   CHECK(o.a_head.cwiseAbs().maxCoeff() < 2 * lim.specific_force);
 }
 
-TEST_CASE("Reid & Nahon's frame couples tilt into surge; the default frame does not", "[washout][frame]") {
+TEST_CASE("Reid & Nahon's frame couples tilt into surge, the default frame does not", "[washout][frame]") {
   // With a sustained surge input, R&N feed the tilt's own gravity component g·sin θ into
   // the high-pass surge filter: extra surge motion while the tilt builds.
   WashoutParams rn = default_washout();

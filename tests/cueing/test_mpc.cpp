@@ -49,7 +49,7 @@ CommandCheck check_for(const Engine& e) {
 
 }  // namespace
 
-TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named with its file, line and key", "[mpc][config]") {
+TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named with its file, line and key", "[mpc][config]") {
   const EngineConfig c = mpc_config();
   REQUIRE(c.cueing == CueingAlgorithm::Mpc);
   CHECK(c.mpc.horizon_steps() == 200);
@@ -113,10 +113,10 @@ TEST_CASE("mpc config: the shipped file loads; a bad or missing value is named w
     CHECK(e.key() == k.key);
     CHECK_THAT(e.what(), Catch::Contains(k.says));
   }
-  e = bad("perceived_rate_error = [1e4, 1e4, 1e4]", "perceived_rate_error = [1e4, 2e6, 1e4]");
+  e = bad("perceived_rate_error = [1e4, 1e4, 10]", "perceived_rate_error = [1e4, 2e6, 1e4]");
   CHECK(e.key() == "[mpc.weights] perceived_rate_error");
   CHECK_THAT(e.what(), Catch::Contains("[0, 1e6]"));
-  e = bad("perceived_rate_error = [1e4, 1e4, 1e4]", "perceived_rate_error = 1e4");
+  e = bad("perceived_rate_error = [1e4, 1e4, 10]", "perceived_rate_error = 1e4");
   CHECK(e.key() == "[mpc.weights] perceived_rate_error");
 }
 
@@ -354,7 +354,7 @@ TEST_CASE("mpc: violent seeded input never commands beyond the legs' limits", "[
   }
 }
 
-TEST_CASE("engine: a non-finite vehicle sample is rejected; what the driver perceives and the MPC carry on", "[mpc][engine]") {
+TEST_CASE("engine: a non-finite vehicle sample is rejected, what the driver perceives and the MPC carry on", "[mpc][engine]") {
   // One NaN sample at 1 s in a smooth drive, an infinite rate at 2 s. The cueing holds its last good sample; the
   // vestibular models of the vehicle and of the MPC's reference must hold theirs too: once a
   // NaN entered those filters the perceived vehicle was NaN for the rest of the drive (the

@@ -288,7 +288,7 @@ TEST_CASE("daemon config: every new [daemon] key is checked, the error naming fi
   }
 }
 
-TEST_CASE("daemon config: a key file readable by others, or not hex, or too short is refused; a good one is read", "[daemon][config]") {
+TEST_CASE("daemon config: a key file readable by others, or not hex, or too short is refused, a good one is read", "[daemon][config]") {
   test::TempDir dir;
   const auto key = dir.path / "key.hex";
   test::write_file(key, "# the simulator's key\n" + std::string(64, 'a') + "\n");
