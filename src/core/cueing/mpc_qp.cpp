@@ -15,7 +15,6 @@
 namespace motioncue {
 namespace {
 
-constexpr int kNx = MpcQp::kNx, kNu = MpcQp::kNu, kNv = MpcQp::kNv;
 using Mat = MpcQp::Mat;
 
 // Indices: coordinate i's position, rate, acceleration.

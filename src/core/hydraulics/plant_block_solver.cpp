@@ -41,23 +41,23 @@ SUNMatrix HydraulicPlant::Impl::new_block_matrix(SUNContext sunctx) {
   if (!M) return nullptr;
   M->content = new BlockMatrix;  // configuration time: CVodeInit and the constructor's warm-up
   M->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
-  M->ops->clone = [](SUNMatrix A) { return new_block_matrix(A->sunctx); };
-  M->ops->destroy = [](SUNMatrix A) {
-    delete static_cast<BlockMatrix*>(A->content);
-    A->content = nullptr;
-    SUNMatFreeEmpty(A);
+  M->ops->clone = [](SUNMatrix a) { return new_block_matrix(a->sunctx); };
+  M->ops->destroy = [](SUNMatrix a) {
+    delete static_cast<BlockMatrix*>(a->content);
+    a->content = nullptr;
+    SUNMatFreeEmpty(a);
   };
-  M->ops->zero = [](SUNMatrix A) {
-    content(A) = BlockMatrix{};
+  M->ops->zero = [](SUNMatrix a) {
+    content(a) = BlockMatrix{};
     return 0;
   };
   M->ops->copy = [](SUNMatrix from, SUNMatrix to) {
     content(to) = content(from);
     return 0;
   };
-  // A ← c·A + I: the matrix held J, so it now is I − γJ with γ = −c.
-  M->ops->scaleaddi = [](realtype c, SUNMatrix A) {
-    content(A).gamma = -c;
+  // A ← c·A + I (SUNMatScaleAddI; A is `a` here): the matrix held J, so it now is I − γJ with γ = −c.
+  M->ops->scaleaddi = [](realtype c, SUNMatrix a) {
+    content(a).gamma = -c;
     return 0;
   };
   return M;
