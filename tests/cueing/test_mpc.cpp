@@ -72,7 +72,7 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   ConfigError e = bad("step_ms = 10.0", "step_ms = 2.5");
   CHECK(e.key() == "[mpc] step_ms");
   CHECK_THAT(e.what(), Catch::Contains("whole number of engine ticks"));
-  e = bad("jerk = [1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3]", "jerk = [1e-4, 0.0, 1e-4, 1e-3, 1e-3, 1e-3]");
+  e = bad("jerk = [1e-5, 1e-5, 1e-5, 1e-4, 1e-4, 1e-4]", "jerk = [1e-5, 0.0, 1e-5, 1e-4, 1e-4, 1e-4]");
   CHECK(e.key() == "[mpc.weights] jerk");
   CHECK_THAT(e.what(), Catch::Contains("unique solution"));
   e = bad("stroke_use_max = 0.72", "stroke_use_max = 1.5");
