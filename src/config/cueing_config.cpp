@@ -9,6 +9,16 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+// An array of exactly N non-negative numbers under `key` (bound to `field`), each times
+// `scale`; `axes` names them in the error for a wrong count.
+template <std::size_t N>
+void read_array(const io::TomlSection& s, const char* key, const char* field, const char* axes, std::array<double, N>& out,
+                double scale = 1.0) {
+  const std::vector<double> v = s.as(field).numbers(key, N, io::Range::non_negative());
+  if (v.size() != N) s.fail(key, "has " + std::to_string(v.size()) + " values; must have " + std::to_string(N) + " (" + axes + ")");
+  for (std::size_t k = 0; k < N; ++k) out[k] = v[k] * scale;
+}
+
 }  // namespace
 
 namespace io {
@@ -112,21 +122,13 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     auto s = f.section("mpc.weights", {"perception", "neutral_position", "neutral_velocity", "acceleration", "jerk",
                                        "terminal_position", "terminal_velocity", "false_cue", "false_cue_margin",
                                        "perceived_rate_error"});
-    const auto six = [&](const char* key, const char* field, std::array<double, 6>& out) {
-      const std::vector<double> v = s.as(field).numbers(key, 6, Range::non_negative());
-      if (v.size() != 6)
-        s.fail(key, "has " + std::to_string(v.size()) + " values; must have 6 (f_x, f_y, f_z, w_x, w_y, w_z)");
-      for (int k = 0; k < 6; ++k) out[std::size_t(k)] = v[std::size_t(k)];
-    };
-    six("perception", "perception_weight", p.perception_weight);
-    six("jerk", "jerk_weight", p.jerk_weight);
-    if (s.has("false_cue")) six("false_cue", "false_cue_weight", p.false_cue_weight);
+    const char* six = "f_x, f_y, f_z, w_x, w_y, w_z";
+    read_array(s, "perception", "perception_weight", six, p.perception_weight);
+    read_array(s, "jerk", "jerk_weight", six, p.jerk_weight);
+    if (s.has("false_cue")) read_array(s, "false_cue", "false_cue_weight", six, p.false_cue_weight);
     p.false_cue_margin = s.as("false_cue_margin").optional_number("false_cue_margin", Range::positive()).value_or(p.false_cue_margin);
-    if (s.has("perceived_rate_error")) {
-      const std::vector<double> v = s.as("perceived_rate_error_weight").numbers("perceived_rate_error", 3, Range::non_negative());
-      if (v.size() != 3) s.fail("perceived_rate_error", "has " + std::to_string(v.size()) + " values; must have 3 (x, y, z)");
-      for (int k = 0; k < 3; ++k) p.perceived_rate_error_weight[std::size_t(k)] = v[std::size_t(k)];
-    }
+    if (s.has("perceived_rate_error"))
+      read_array(s, "perceived_rate_error", "perceived_rate_error_weight", "x, y, z", p.perceived_rate_error_weight);
     p.neutral_position_weight = s.as("neutral_position_weight").number("neutral_position", Range::non_negative());
     p.neutral_velocity_weight = s.as("neutral_velocity_weight").number("neutral_velocity", Range::non_negative());
     p.acceleration_weight = s.as("acceleration_weight").optional_number("acceleration", Range::non_negative()).value_or(0.0);
@@ -144,13 +146,9 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     p.stroke_use_max = s.number("stroke_use_max", Range::positive());
     p.roll_rate_max = s.as("roll_rate_max").number("roll_rate_max_degps", Range::positive()) * kDeg;
     p.pitch_rate_max = s.as("pitch_rate_max").number("pitch_rate_max_degps", Range::positive()) * kDeg;
-    if (s.has("perceived_rate_error_max_degps")) {
-      const std::vector<double> v =
-          s.as("perceived_rate_error_max").numbers("perceived_rate_error_max_degps", 3, Range::non_negative());
-      if (v.size() != 3)
-        s.fail("perceived_rate_error_max_degps", "has " + std::to_string(v.size()) + " values; must have 3 (x, y, z; 0: no cap)");
-      for (int k = 0; k < 3; ++k) p.perceived_rate_error_max[std::size_t(k)] = v[std::size_t(k)] * kDeg;
-    }
+    if (s.has("perceived_rate_error_max_degps"))
+      read_array(s, "perceived_rate_error_max_degps", "perceived_rate_error_max", "x, y, z; 0: no cap", p.perceived_rate_error_max,
+                 kDeg);
   }
   read_reference(f, reference, gravity_given, /*frame=*/false);
   if (auto e = WashoutParams::validate(reference)) f.fail_field(*e);

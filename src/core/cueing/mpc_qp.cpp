@@ -238,16 +238,16 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
                                                         " no stroke around its neutral length"});
   }
   app_lo_ = lo, app_hi_ = hi;
-  // Rows per knot: the legs' (length, speed, approach line, acceleration), the two tilt
-  // rates, one per capped perceived-rate axis, then one per false-cue axis.
-  int n_pe = 0;
-  for (double c : p.perceived_rate_error_max) n_pe += c > 0.0;
-  const auto limit_rows = [n_pe](const Knot& kn) {
-    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + (2 + n_pe) * int(kn.tilt);
+  // Rows per knot: the legs' (length, speed, approach line, acceleration) and the two tilt
+  // rates; then, where the knot has tilt rows, one per capped perceived-rate axis and one
+  // per false-cue axis.
+  const auto fixed_rows = [](const Knot& kn) {
+    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
   };
-  int n_fc = 0;
+  int n_pe = 0, n_fc = 0;
+  for (double c : p.perceived_rate_error_max) n_pe += c > 0.0;
   for (double w : p.false_cue_weight) n_fc += w > 0.0;
-  for (const Knot& kn : knots_) m_ += limit_rows(kn) + n_fc * int(kn.tilt);
+  for (const Knot& kn : knots_) m_ += fixed_rows(kn) + (n_pe + n_fc) * int(kn.tilt);
   yv_knot_.assign(6 * knots_.size(), 0.0);
 
   // ---- DAQP ---------------------------------------------------------------------------------------
@@ -276,7 +276,7 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   double setup_time = 0.0;
   const int flag = setup_daqp(&qp_, &work_, &setup_time);
   if (flag < 0) throw ConfigError(ParamError{"blocks", "the MPC's QP could not be set up (DAQP " + std::to_string(flag) + ")"});
-  bool pe_soft = false;
+  bool pe_soft = false;  // a capped axis with a weight
   for (int a = 0; a < 3; ++a) pe_soft |= p.perceived_rate_error_max[std::size_t(a)] > 0.0 && p.perceived_rate_error_weight[std::size_t(a)] > 0.0;
   if (n_fc > 0 || pe_soft) {
     // A false-cue row's slack s costs s²/(2ρ) in DAQP's objective, which is the condensed cost
@@ -293,7 +293,7 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
     };
     int row = 0;
     for (const Knot& kn : knots_) {
-      row += limit_rows(kn) - n_pe * int(kn.tilt);
+      row += fixed_rows(kn);
       if (!kn.tilt) continue;
       for (int a = 0; a < 3; ++a) {
         if (!(p.perceived_rate_error_max[std::size_t(a)] > 0.0)) continue;
