@@ -9,7 +9,7 @@ option(MOTIONCUE_SANITIZE_SLOW "In a sanitizer tree, also register the [slow] Ca
 # nothing run (a ';' in a TEST_CASE's name split it in two, and both halves "passed").
 set(_catch_spec EXTRA_ARGS -w NoTests)
 if(MOTIONCUE_SANITIZE AND NOT MOTIONCUE_SANITIZE_SLOW)
-  set(_catch_spec TEST_SPEC "~[slow]" EXTRA_ARGS -w NoTests)
+  list(PREPEND _catch_spec TEST_SPEC "~[slow]")
 endif()
 
 # In a fuzzing tree (MOTIONCUE_FUZZ) the test programs' own files get no coverage

@@ -157,41 +157,48 @@ TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, 
 
 namespace {
 
-// A sustained surge (3 m/s² for 6 s, no rotation of the vehicle), the MPC allowed to tilt
-// at 12 °/s: the tilt that cues it makes the driver perceive a pitch rate the vehicle does
-// not have. Returns the scores of the run.
-PerceptionScores sustained_surge(const std::array<double, 6>& false_cue_weight, double* peak_w_y = nullptr,
-                                 const std::array<double, 3>& perceived_rate_cap = {0, 0, 0}, double pitch_rate_max_degps = 12.0,
-                                 double pitch_rate_degps = 0.0, double* peak_vehicle_w_y = nullptr) {
+// A sustained surge (3 m/s² for 6 s): the tilt that cues it makes the driver perceive a pitch
+// rate the vehicle does not have. Optionally the vehicle pitches too, smoothly (a rate step
+// cannot be followed by any causal cue: the simulator's rate is continuous): up with a half
+// sine of `vehicle_pitch_rate_degps` over 1.5 s, then back.
+struct SurgeRun {
+  std::array<double, 6> false_cue_weight{0, 0, 0, 0, 0, 0};
+  std::array<double, 3> perceived_rate_cap{0, 0, 0};  // rad/s
+  double pitch_rate_max_degps = 12.0;                 // the plan's own limit
+  double vehicle_pitch_rate_degps = 0.0;
+};
+struct SurgeResult {
+  PerceptionScores scores;
+  double peak_w_y_error = 0.0;  // peak |perceived pitch rate, simulator − vehicle| (rad/s)
+  double peak_w_y_vehicle = 0.0;
+};
+
+SurgeResult sustained_surge(const SurgeRun& run) {
   EngineConfig c = mpc_config();
-  c.mpc.pitch_rate_max = pitch_rate_max_degps * M_PI / 180.0;
-  c.mpc.false_cue_weight = false_cue_weight;
-  c.mpc.perceived_rate_error_max = perceived_rate_cap;
+  c.mpc.pitch_rate_max = run.pitch_rate_max_degps * M_PI / 180.0;
+  c.mpc.false_cue_weight = run.false_cue_weight;
+  c.mpc.perceived_rate_error_max = run.perceived_rate_cap;
   Engine e(c);
   PerceptionErrorScorer scorer(PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0, 0, c.washout.gravity)),
                                c.dt);
-  double peak = 0.0, peak_vehicle = 0.0;
+  SurgeResult r;
+  const double q = run.vehicle_pitch_rate_degps * M_PI / 180.0;
   for (int i = 1; i <= 10000; ++i) {
     VehicleState v;
     v.time = i * c.dt;
     v.a_IVo_V = v.time > 1.0 && v.time < 7.0 ? Vector3(3.0, 0.0, 0.0) : Vector3::Zero();
-    // Optionally the vehicle pitches too, smoothly (a rate step cannot be followed by any
-    // causal cue: the simulator's rate is continuous): up with a half sine of the given peak
-    // rate over 1.5 s, then back.
-    const double q = pitch_rate_degps * M_PI / 180.0;
     const double up = v.time > 2.0 && v.time < 3.5 ? std::sin(M_PI * (v.time - 2.0) / 1.5) : 0.0;
     const double down = v.time > 4.0 && v.time < 5.5 ? std::sin(M_PI * (v.time - 4.0) / 1.5) : 0.0;
     v.w_IV_V = Vector3(0.0, q * (up - down), 0.0);
     (void)e.step(v);
     e.solve_cueing();
-    scorer.add(e.output().perceived_vehicle, e.output().perceived_simulator);
-    // The peak of the perceived pitch rate's error (with the vehicle not pitching, the rate itself).
-    peak = std::max(peak, std::abs(e.output().perceived_simulator.w.y() - e.output().perceived_vehicle.w.y()));
-    peak_vehicle = std::max(peak_vehicle, std::abs(e.output().perceived_vehicle.w.y()));
+    const auto& o = e.output();
+    scorer.add(o.perceived_vehicle, o.perceived_simulator);
+    r.peak_w_y_error = std::max(r.peak_w_y_error, std::abs(o.perceived_simulator.w.y() - o.perceived_vehicle.w.y()));
+    r.peak_w_y_vehicle = std::max(r.peak_w_y_vehicle, std::abs(o.perceived_vehicle.w.y()));
   }
-  if (peak_w_y) *peak_w_y = peak;
-  if (peak_vehicle_w_y) *peak_vehicle_w_y = peak_vehicle;
-  return scorer.scores();
+  r.scores = scorer.scores();
+  return r;
 }
 
 }  // namespace
@@ -203,9 +210,11 @@ TEST_CASE("mpc: the false-cue dead-zone keeps the perceived pitch rate below its
   // the surge is still cued: the perceived surge's error less than 1.6x (1.47x).
   const CanalParams can;
   const double th = can.threshold(1);
-  double peak_off = 0.0, peak_on = 0.0;
-  const PerceptionScores off = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_off);
-  const PerceptionScores on = sustained_surge({0, 0, 0, 0, 1e4, 0}, &peak_on);
+  SurgeRun dead_zone;
+  dead_zone.false_cue_weight = {0, 0, 0, 0, 1e4, 0};
+  const SurgeResult r_off = sustained_surge(SurgeRun{}), r_on = sustained_surge(dead_zone);
+  const PerceptionScores &off = r_off.scores, &on = r_on.scores;
+  const double peak_off = r_off.peak_w_y_error, peak_on = r_on.peak_w_y_error;
   const auto& w_off = off.axes[4];
   const auto& w_on = on.axes[4];
   WARN("perceived pitch rate: peak " << peak_off * 180 / M_PI << " -> " << peak_on * 180 / M_PI << " deg/s (threshold "
@@ -226,9 +235,13 @@ TEST_CASE("mpc: the perceived angular-rate cap holds the perceived pitch-rate er
   // 4 °/s. With the cap [0, 4, 0] °/s the perceived error stays at the cap (+ what passes
   // between the plan's block ends and the linearisation: 10 %), and the surge is still cued.
   const double cap = 4.0 * M_PI / 180.0;
-  double peak_free = 0.0, peak_cap = 0.0;
-  const PerceptionScores free = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_free, {0, 0, 0}, 20.0);
-  const PerceptionScores capped = sustained_surge({0, 0, 0, 0, 0, 0}, &peak_cap, {0, cap, 0}, 20.0);
+  SurgeRun run;
+  run.pitch_rate_max_degps = 20.0;
+  const SurgeResult r_free = sustained_surge(run);
+  run.perceived_rate_cap = {0, cap, 0};
+  const SurgeResult r_cap = sustained_surge(run);
+  const PerceptionScores &free = r_free.scores, &capped = r_cap.scores;
+  const double peak_free = r_free.peak_w_y_error, peak_cap = r_cap.peak_w_y_error;
   WARN("perceived pitch-rate error, peak: " << peak_free * 180 / M_PI << " -> " << peak_cap * 180 / M_PI
                                             << " deg/s (cap 4); perceived surge rms error " << free.axes[0].rms_error << " -> "
                                             << capped.axes[0].rms_error << " m/s²");
@@ -240,8 +253,9 @@ TEST_CASE("mpc: the perceived angular-rate cap holds the perceived pitch-rate er
   // simulator follows the vehicle's pitch at least that far (about rest, the error would
   // reach the vehicle's perceived peak). It follows no farther: a pitch tilts gravity into a
   // false surge cue, which weighs more.
-  double peak_err = 0.0, peak_vehicle = 0.0;
-  (void)sustained_surge({0, 0, 0, 0, 0, 0}, &peak_err, {0, cap, 0}, 20.0, 6.0, &peak_vehicle);
+  run.vehicle_pitch_rate_degps = 6.0;
+  const SurgeResult r_pitching = sustained_surge(run);
+  const double peak_err = r_pitching.peak_w_y_error, peak_vehicle = r_pitching.peak_w_y_vehicle;
   WARN("vehicle pitching at up to 6 deg/s (perceived peak " << peak_vehicle * 180 / M_PI
                                                               << " deg/s): perceived pitch-rate error peak "
                                                               << peak_err * 180 / M_PI << " deg/s");
