@@ -1,6 +1,7 @@
 // The MPC cueing (issue 14): one solve (re-linearise + condense + QP), each timed, over the
 // 2000 solves of Case 2; an engine tick between solves (plant off and CVODE); the whole
-// replay's real-time factor with the solves inline.
+// replay's real-time factor with the solves inline. The shipped MPC, then its few-false-cues
+// variant (the dead-zone's rows added: solve and replay only).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -28,7 +29,9 @@ void print(const char* name, std::vector<double> t, const char* what) {
 }  // namespace
 
 TEST_CASE("mpc cueing", "[benchmark][mpc]") {
-  EngineConfig c = load_engine_config(test::config_dir() / "motioncue_mpc.toml");
+  for (const bool variant : {false, true}) {
+  EngineConfig c = load_engine_config(test::config_dir() /
+                                      (variant ? "motioncue_mpc_few_false_cues.toml" : "motioncue_mpc.toml"));
   const auto tc = test::thesis_case(2);
   std::vector<VehicleState> in;
   {
@@ -38,6 +41,7 @@ TEST_CASE("mpc cueing", "[benchmark][mpc]") {
   }
   using clock = std::chrono::steady_clock;
   for (const bool plant : {false, true}) {
+    if (variant && plant) continue;
     c.plant_enabled = plant;
     Engine e(c);
     std::vector<double> ticks, solves;
@@ -53,11 +57,15 @@ TEST_CASE("mpc cueing", "[benchmark][mpc]") {
       if (solved) solves.push_back(std::chrono::duration<double, std::nano>(d - b).count());
       total += std::chrono::duration<double>(d - a).count();
     }
-    if (!plant) print("mpc: one solve (re-linearise, condense, QP)", solves, "solves of Case 2, each timed");
-    print(plant ? "mpc: engine tick between solves, CVODE plant" : "mpc: engine tick between solves, plant off", ticks,
-          "ticks, each timed");
+    if (variant) {
+      print("mpc, few false cues: one solve", solves, "solves of Case 2, each timed");
+    } else {
+      if (!plant) print("mpc: one solve (re-linearise, condense, QP)", solves, "solves of Case 2, each timed");
+      print(plant ? "mpc: engine tick between solves, CVODE plant" : "mpc: engine tick between solves, plant off",
+            ticks, "ticks, each timed");
+    }
 #ifdef MOTIONCUE_BENCH_PROXSUITE
-    if (!plant) {
+    if (!plant && !variant) {
       // The same QP (the last of the drive, where the plan is at its limits) with proxsuite's
       // dense solver, cold and warm-started from its own solution: why DAQP (docs/cueing.md).
       const MpcCueing::QpSnapshot q = e.mpc()->last_qp();
@@ -86,9 +94,11 @@ TEST_CASE("mpc cueing", "[benchmark][mpc]") {
       std::printf("STATS  proxsuite %d iterations cold on the %d x %d QP\n", iters, q.n, q.m);
     }
 #endif
-    std::printf("STATS  mpc replay (plant %s): %.0fx real time with the solves inline; QP %d variables, %d rows; "
+    std::printf("STATS  %s replay (plant %s): %.0fx real time with the solves inline; QP %d variables, %d rows; "
                 "iterations max %ld, failed %ld\n",
-                plant ? "on, CVODE" : "off", double(in.size()) * c.dt / total, e.mpc()->qp_variables(),
-                e.mpc()->qp_rows(), e.mpc()->stats().iterations_max, e.mpc()->stats().failed);
+                variant ? "mpc, few false cues," : "mpc", plant ? "on, CVODE" : "off", double(in.size()) * c.dt / total,
+                e.mpc()->qp_variables(), e.mpc()->qp_rows(), e.mpc()->stats().iterations_max,
+                e.mpc()->stats().failed);
+  }
   }
 }

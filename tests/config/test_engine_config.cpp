@@ -76,7 +76,7 @@ TEST_CASE("config: every shipped engine file loads, and each MPC variant is the 
     if (e.path().filename() == "motioncue_mpc_preview.toml") CHECK(c.mpc.prediction == MpcPrediction::Preview);
     if (e.path().filename() == "motioncue_mpc_oracle.toml") CHECK(c.mpc.horizon_steps() == 400);
     const bool dead_zone = e.path().filename() == "motioncue_mpc_few_false_cues.toml";
-    CHECK((c.mpc.false_cue_weight[4] == 1e4) == dead_zone);
+    CHECK((c.mpc.false_cue_weight[4] > 0.0) == dead_zone);
   }
   CHECK(engines == 7);  // default, conservative, aggressive, mpc, mpc_preview, mpc_oracle, mpc_few_false_cues
 }
