@@ -104,8 +104,8 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
   f.allow_tables({"mpc", "reference", "input_limits"});
   MpcParams p;
   {
-    auto s = f.section("mpc", {"step_ms", "blocks_steps", "prediction", "decay_time_s", "max_iterations", "weights",
-                               "limits"});
+    auto s = f.section("mpc", {"step_ms", "blocks_steps", "prediction", "decay_time_s", "trend_time_s", "trend_filter_s",
+                               "max_iterations", "weights", "limits"});
     p.step = s.as("step").number("step_ms", Range::positive()) * 1e-3;
     const std::vector<double> b = s.as("blocks").numbers("blocks_steps", 1, Range::closed(1.0, 1000.0));
     p.blocks.clear();
@@ -116,6 +116,8 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
     const std::string pred = s.choice("prediction", {"hold", "decay", "preview"});
     p.prediction = pred == "hold" ? MpcPrediction::Hold : pred == "decay" ? MpcPrediction::Decay : MpcPrediction::Preview;
     p.decay_time = s.optional_number("decay_time_s", Range::positive()).value_or(p.decay_time);
+    if (s.has("trend_time_s")) read_array(s, "trend_time_s", "trend_time", "f_x, f_y, f_z, w_x, w_y, w_z", p.trend_time);
+    p.trend_filter_time = s.as("trend_filter_time").optional_number("trend_filter_s", Range::positive()).value_or(p.trend_filter_time);
     p.max_iterations = s.optional_integer("max_iterations", 10, 100000).value_or(p.max_iterations);
   }
   {

@@ -82,6 +82,20 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   CHECK(e.key() == "[mpc.weights] perception");
   e = bad("prediction = \"decay\"", "prediction = \"psychic\"");
   CHECK(e.key() == "[mpc] prediction");
+  // The prediction's trend: six times, each 0 or 0.01 to 10 s; its filter at least a step.
+  CHECK(c.mpc.trend_time == std::array<double, 6>{1, 1, 1, 0, 0, 0});
+  const std::string trend = "trend_time_s = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]";
+  e = bad(trend, "trend_time_s = [1.0, 1.0, 1.0, 0.0, -1.0, 0.0]");
+  CHECK(e.key() == "[mpc] trend_time_s");
+  CHECK_THAT(e.what(), Catch::Contains("-1"));
+  e = bad(trend, "trend_time_s = [1.0, 0.005, 1.0, 0.0, 0.0, 0.0]");
+  CHECK(e.key() == "[mpc] trend_time_s");
+  CHECK_THAT(e.what(), Catch::Contains("0.005 s; each must be 0 (no trend) or in [0.01, 10]"));
+  e = bad(trend, "trend_time_s = [1.0, 1.0, 1.0]");
+  CHECK(e.key() == "[mpc] trend_time_s");
+  e = bad("trend_filter_s = 0.1", "trend_filter_s = 0.002");
+  CHECK(e.key() == "[mpc] trend_filter_s");
+  CHECK_THAT(e.what(), Catch::Contains("at least the MPC's step (0.01 s)"));
   e = bad("blocks_steps = [1, 1, 1, 1, 1, 2, 2, 3, 4, 6, 8, 12, 16, 32, 50, 60]", "blocks_steps = [1, 1]");
   CHECK(e.key() == "[mpc] blocks_steps");
   CHECK_THAT(e.what(), Catch::Contains("horizon"));
@@ -118,6 +132,48 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("[0, 1e6]"));
   e = bad("perceived_rate_error = [1e4, 1e4, 10]", "perceived_rate_error = 1e4");
   CHECK(e.key() == "[mpc.weights] perceived_rate_error");
+}
+
+TEST_CASE("mpc: the prediction's trend follows a ramp of surge the fading hold misses", "[mpc][slow]") {
+  // The vehicle's surge ramps up at 1 m/s³ for 3 s, holds 3 m/s² for 2 s, ramps back down in
+  // 3 s. The fading hold predicts the ramp's current value fading away; with the trend it
+  // predicts the value going on rising (or falling) and levelling off. Both inside the same
+  // limits: the trend must lower the perceived surge's error (measured 0.546 -> 0.517 m/s²),
+  // and more in the ramp's first 1.5 s, where the stroke is still free (0.296 -> 0.257).
+  const auto run = [](bool with_trend, double* onset_error) {
+    EngineConfig c = mpc_config();
+    if (!with_trend) c.mpc.trend_time = {0, 0, 0, 0, 0, 0};
+    Engine e(c);
+    PerceptionErrorScorer scorer(
+        PerceptionReference::from_models(OtolithParams{}, CanalParams{}, Vector3(0, 0, c.washout.gravity)), c.dt);
+    double onset2 = 0.0;
+    long onset_n = 0;
+    for (int i = 1; i <= 12000; ++i) {
+      VehicleState v;
+      v.time = i * c.dt;
+      const double t = v.time - 1.0;
+      const double a = t < 0.0 ? 0.0 : t < 3.0 ? t : t < 5.0 ? 3.0 : t < 8.0 ? 3.0 - (t - 5.0) : 0.0;
+      v.a_IVo_V = Vector3(a, 0.0, 0.0);
+      (void)e.step(v);
+      e.solve_cueing();
+      const auto& o = e.output();
+      scorer.add(o.perceived_vehicle, o.perceived_simulator);
+      if (t > 0.0 && t < 1.5) {
+        const double d = o.perceived_simulator.f.x() - o.perceived_vehicle.f.x();
+        onset2 += d * d;
+        ++onset_n;
+      }
+    }
+    REQUIRE(e.mpc()->stats().failed == 0);
+    *onset_error = std::sqrt(onset2 / double(onset_n));
+    return scorer.scores().axes[0].rms_error;
+  };
+  double onset_off = 0.0, onset_on = 0.0;
+  const double off = run(false, &onset_off), on = run(true, &onset_on);
+  INFO("perceived surge RMS error, fading hold " << off << " m/s², with the trend " << on << " m/s²; in the ramp's first "
+                                                 << "1.5 s " << onset_off << " -> " << onset_on << " m/s²");
+  CHECK(on < 0.97 * off);
+  CHECK(onset_on < 0.92 * onset_off);
 }
 
 TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {

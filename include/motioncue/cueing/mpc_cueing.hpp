@@ -132,14 +132,17 @@ class MpcCueing {
   int qp_rows() const noexcept;
 
   /// The unconstrained law (no constraint active): the first jerk of a plan is
-  ///   J = K_x x̂ + K_v x̂_v + K_u u
+  ///   J = K_x x̂ + K_v x̂_v + K_u u + K_r r
   /// with x̂ the model state (33) carried to the application tick, x̂_v the vehicle's
-  /// vestibular state (15) likewise (input held) and u the vehicle input (6, deviations).
+  /// vestibular state (15) likewise (input held), u the vehicle input (6, deviations) and r
+  /// its trend (6: the step-to-step difference through two low-passes of gain trend_a each,
+  /// r = [a / (1 − (1 − a) z⁻¹)]² (1 − z⁻¹) / Ts · u; K_r is 0 without a trend).
   /// With the continuous model (A, B: ẋ = A x + B·jerk; A_v, B_v: the vehicle's vestibular
   /// models; C_in: the linearised f and ω of x) it is the exact linear response that the
   /// OMCT measures while no limit is touched (tools/omct.hpp, OmctLinearModel).
   struct LinearLaw {
-    Eigen::MatrixXd A, B, Av, Bv, C_in, Kx, Kv, Ku;
+    Eigen::MatrixXd A, B, Av, Bv, C_in, Kx, Kv, Ku, Kr;
+    double trend_a = 0.0;
     double step = 0.01, dt = 0.001;
     int step_ticks = 10, delay_ticks = 10;
   };
@@ -154,6 +157,7 @@ class MpcCueing {
     double jerk_next[6] = {}; ///< the jerk the current plan plays until apply_tick
     double sim_vest[15] = {}, veh_vest[15] = {};  ///< vestibular states, deviations from rest
     double veh_input[6] = {}; ///< the vehicle's f − (0, 0, g) and ω at the head, at `tick`
+    double veh_rate[6] = {};  ///< its trend: the low-passed rate of change (units/s; MpcParams::trend_time)
   };
   struct Plan {
     long request_tick = -1, start_tick = -1;  ///< the plan's step j drives ticks (start + j·m, start + (j + 1)·m]
@@ -180,6 +184,11 @@ class MpcCueing {
   long awaited_request_ = -1;         // the request whose plan is expected
   long awaited_apply_ = -1;
   Vector3 f_dev_ = Vector3::Zero(), w_ = Vector3::Zero();
+  // The trend of the vehicle's input (MpcParams::trend_time): the last request's sample and
+  // the two low-pass stages of its step-to-step rate of change.
+  double trend_prev_[6] = {}, trend_r1_[6] = {}, trend_r2_[6] = {};
+  bool trend_primed_ = false;
+  double trend_a_ = 0.0;  // 1 − e^(−Ts/τ_f)
   bool late_now_ = false, failed_now_ = false, planned_now_ = false;
   double rest_[15] = {};              // vestibular state at rest (f = (0, 0, g))
   // Hand-offs.

@@ -31,6 +31,13 @@ struct MpcParams {
   std::vector<int> blocks{1, 1, 1, 1, 1, 2, 2, 3, 4, 6, 8, 12, 16, 32, 50, 60};
   MpcPrediction prediction = MpcPrediction::Decay;
   double decay_time = 1.0;  ///< s, τ of MpcPrediction::Decay
+  /// Trend of the held sample (Hold and Decay; not Preview), per axis f_x, f_y, f_z, ω_x,
+  /// ω_y, ω_z (s; 0: none): the prediction adds the sample's rate of change r, extrapolated
+  /// and levelling off, so that u(t) = w(t)·(u₀ + r·T·(1 − e^(−t/T))) with w the hold or the
+  /// decay. r is the step-to-step difference of the sample through two first-order low-passes
+  /// of `trend_filter_time` each (a derivative of a noisy sample is noisier still).
+  std::array<double, 6> trend_time{0, 0, 0, 0, 0, 0};
+  double trend_filter_time = 0.1;  ///< s, τ of each of the trend's two low-passes
 
   // ---- cost -----------------------------------------------------------------------------
   /// Weights of the perceived error per axis: f_x, f_y, f_z, ω_x, ω_y, ω_z (each divided by
@@ -81,6 +88,13 @@ struct MpcParams {
   /// Iteration cap of one QP solve; a solve that reaches it has failed.
   int max_iterations = 1000;
 
+  bool has_trend() const noexcept {
+    if (prediction == MpcPrediction::Preview) return false;
+    for (double t : trend_time)
+      if (t > 0.0) return true;
+    return false;
+  }
+
   int horizon_steps() const noexcept {
     int n = 0;
     for (int b : blocks) n += b;
@@ -102,6 +116,12 @@ struct MpcParams {
       return ParamError{"blocks", "span " + fmt(horizon) + " s; the horizon must be 0.2 to 10 s"};
     if (!(p.decay_time > 0.0 && p.decay_time <= 100.0))
       return ParamError{"decay_time", "is " + fmt(p.decay_time) + " s; must be in (0, 100]"};
+    for (double t : p.trend_time)
+      if (!(t == 0.0 || (t >= 0.01 && t <= 10.0)))
+        return ParamError{"trend_time", "has " + fmt(t) + " s; each must be 0 (no trend) or in [0.01, 10]"};
+    if (!(p.trend_filter_time >= p.step && p.trend_filter_time <= 5.0))
+      return ParamError{"trend_filter_time", "is " + fmt(p.trend_filter_time) + " s; must be at least the MPC's step (" +
+                                                fmt(p.step) + " s) and at most 5 s"};
     for (int k = 0; k < 6; ++k) {
       if (!(p.perception_weight[std::size_t(k)] >= 0.0 && p.perception_weight[std::size_t(k)] <= 1e3))
         return ParamError{"perception_weight", "has " + fmt(p.perception_weight[std::size_t(k)]) + "; each must be in [0, 1000]"};

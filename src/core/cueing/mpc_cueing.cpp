@@ -45,6 +45,7 @@ MpcCueing::MpcCueing(const MpcParams& p, const WashoutParams& reference, const P
                                               "] (less than one MPC step: each plan is due before the next request)"});
   delay_ticks_ = delay_ticks;
   horizon_ = p.horizon_steps();
+  trend_a_ = -std::expm1(-p.step / p.trend_filter_time);
   qp_ = std::make_unique<MpcQp>(p, reference, platform, guard, dt, delay_ticks);
   const std::size_t n = std::size_t(horizon_) * 6;
   current_.jerk.assign(n, 0.0);
@@ -71,6 +72,10 @@ void MpcCueing::reset() noexcept {
   awaited_request_ = awaited_apply_ = -1;
   f_dev_.setZero();
   w_.setZero();
+  std::fill(std::begin(trend_prev_), std::end(trend_prev_), 0.0);
+  std::fill(std::begin(trend_r1_), std::end(trend_r1_), 0.0);
+  std::fill(std::begin(trend_r2_), std::end(trend_r2_), 0.0);
+  trend_primed_ = false;
   late_now_ = failed_now_ = planned_now_ = false;
   gate_.reset();
   requests_.clear();
@@ -189,6 +194,16 @@ void MpcCueing::end_tick(long tick, const VestibularModel& vehicle, const Vestib
   vestibular_state(simulator, qp_->rest_state(), r.sim_vest);
   vestibular_state(vehicle, qp_->rest_state(), r.veh_vest);
   for (int i = 0; i < 3; ++i) r.veh_input[i] = f_dev_[i], r.veh_input[3 + i] = w_[i];
+  // The trend: the step-to-step difference, twice low-passed (none on the first request,
+  // so that a drive starting in motion does not start with a step of its rate).
+  for (int i = 0; i < 6; ++i) {
+    const double d = trend_primed_ ? (r.veh_input[i] - trend_prev_[i]) / p_.step : 0.0;
+    trend_prev_[i] = r.veh_input[i];
+    trend_r1_[i] += trend_a_ * (d - trend_r1_[i]);
+    trend_r2_[i] += trend_a_ * (trend_r1_[i] - trend_r2_[i]);
+    r.veh_rate[i] = trend_r2_[i];
+  }
+  trend_primed_ = true;
   requests_.publish();
   pending_.store(true, std::memory_order_release);
   awaited_request_ = tick;
@@ -220,10 +235,15 @@ bool MpcCueing::solve() {
       std::copy(last, last + 6, u_pred_.begin() + 6 * k);
     }
   } else {
+    // Hold or decay, each axis with its trend: u_k = w_k·(u₀ + r·T·(1 − e^(−t_k/T))).
     const double decay = p_.prediction == MpcPrediction::Decay ? std::exp(-p_.step / p_.decay_time) : 1.0;
     double w = 1.0;
     for (int k = 0; k <= N; ++k, w *= decay)
-      for (int i = 0; i < 6; ++i) u_pred_[std::size_t(6 * k + i)] = w * r.veh_input[i];
+      for (int i = 0; i < 6; ++i) {
+        const double T = p_.trend_time[std::size_t(i)];
+        u_pred_[std::size_t(6 * k + i)] =
+            T > 0.0 ? w * (r.veh_input[i] + r.veh_rate[i] * T * -std::expm1(-k * p_.step / T)) : w * r.veh_input[i];
+      }
   }
   Plan& out = plans_.write_slot();
   out.request_tick = r.tick;

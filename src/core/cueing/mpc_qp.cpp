@@ -528,17 +528,29 @@ MpcCueing::LinearLaw MpcQp::linear_law() const {
   // U* = −H⁻¹(F x0 + G_v x_v + G_u u) with the perceived vehicle predicted from (x_v, u)
   // by the FOH recursion and the hold/decay input: ŷ_k = M_k x_v + N_k u.
   const Eigen::LDLT<Mat> Hf(H_);
-  Mat Gv = Mat::Zero(nU_, kNv), Gu = Mat::Zero(nU_, 6);
-  Mat Ms = Mat::Identity(kNv, kNv), Ns = Mat::Zero(kNv, 6);
+  Mat Gv = Mat::Zero(nU_, kNv), Gu = Mat::Zero(nU_, 6), Gr = Mat::Zero(nU_, 6);
+  Mat Ms = Mat::Identity(kNv, kNv), Ns = Mat::Zero(kNv, 6), Nr = Mat::Zero(kNv, 6);
   const double decay = p_.prediction == MpcPrediction::Decay ? std::exp(-Ts_ / p_.decay_time) : 1.0;
+  // The trend's input at step k per unit rate: w_k·T·(1 − e^(−k·Ts/T)) on each axis with one.
+  const auto trend = [&](int k, double w) {
+    Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const double T = p_.trend_time[std::size_t(i)];
+      if (T > 0.0) c(i, i) = w * T * -std::expm1(-k * Ts_ / T);
+    }
+    return c;
+  };
+  const bool has_trend = p_.has_trend();
   double w_k = 1.0;
   for (int k = 0; k < N_; ++k) {
     const double w_next = w_k * decay;
     Ns = Phiv_ * Ns + (Gav_ - Gbv_) * w_k + Gbv_ * w_next;
+    if (has_trend) Nr = Phiv_ * Nr + (Gav_ - Gbv_) * trend(k, w_k) + Gbv_ * trend(k + 1, w_next);
     Ms = Phiv_ * Ms;
     w_k = w_next;
     Gv += L_[std::size_t(k + 1)] * Cv_ * Ms;
     Gu += L_[std::size_t(k + 1)] * Cv_ * Ns;
+    if (has_trend) Gr += L_[std::size_t(k + 1)] * Cv_ * Nr;
   }
   MpcCueing::LinearLaw law;
   law.A = Ac_;
@@ -549,6 +561,8 @@ MpcCueing::LinearLaw MpcQp::linear_law() const {
   law.Kx = -Hf.solve(F_).topRows(kNu);
   law.Kv = -Hf.solve(Gv).topRows(kNu);
   law.Ku = -Hf.solve(Gu).topRows(kNu);
+  law.Kr = -Hf.solve(Gr).topRows(kNu);
+  law.trend_a = has_trend ? -std::expm1(-Ts_ / p_.trend_filter_time) : 0.0;
   law.step = Ts_;
   law.dt = Ts_ / m_step_;
   law.step_ticks = m_step_;

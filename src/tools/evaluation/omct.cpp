@@ -441,6 +441,12 @@ struct OmctLinearModel::Mpc {
     S.bottomLeftCorner(6, nx) = -(law.Kx * AD).cast<cd>();
     S.bottomRightCorner(6, 6) = CMat::Identity(6, 6) - (law.Kx * BD).cast<cd>() / z;
     rhs.tail(6) = law.Kv.cast<cd>() * Xv_hat + law.Ku.cast<cd>() * U;
+    if (law.trend_a > 0.0) {
+      // The trend of the request's sample: the difference over a step, twice low-passed.
+      const double a = law.trend_a;
+      const cd lp = a / (1.0 - (1.0 - a) / z);
+      rhs.tail(6) += law.Kr.cast<cd>() * (lp * lp * (1.0 - 1.0 / z) / Ts * U);
+    }
     const Eigen::Matrix<cd, Eigen::Dynamic, 1> sol = S.partialPivLu().solve(rhs);
     const auto X = sol.head(nx);
     const auto J = sol.tail(6);

@@ -98,6 +98,7 @@ void write_summary_json(const std::filesystem::path& file, const ReplaySummary& 
     j.key("prediction").value(config.mpc.prediction == MpcPrediction::Hold    ? "hold"
                               : config.mpc.prediction == MpcPrediction::Decay ? "decay"
                                                                               : "preview");
+    j.key("trend").value(config.mpc.has_trend());  // the held sample's trend ([mpc] trend_time_s)
     j.key("qp_variables").value(long(mpc->qp_variables()));
     j.key("qp_rows").value(long(mpc->qp_rows()));
     j.key("solves").value(st.solves);
