@@ -176,6 +176,32 @@ TEST_CASE("mpc: the prediction's trend follows a ramp of surge the fading hold m
   CHECK(onset_on < 0.92 * onset_off);
 }
 
+TEST_CASE("mpc: the trend never acts in preview mode, even without a recorded future", "[mpc]") {
+  // Preview without a preview source (the daemon) falls back to holding the sample: the
+  // trend must not come back with it (the linear law and summary.json say it is off).
+  const auto commands = [](bool trend) {
+    EngineConfig c = mpc_config();
+    c.mpc.prediction = MpcPrediction::Preview;
+    if (!trend) c.mpc.trend_time = {0, 0, 0, 0, 0, 0};
+    Engine e(c);
+    std::vector<double> out;
+    for (int i = 1; i <= 3000; ++i) {
+      VehicleState v;
+      v.time = i * c.dt;
+      v.a_IVo_V = Vector3(std::min(3.0, std::max(0.0, v.time - 0.5)), 0.0, 0.0);  // a ramp: a trend to see
+      (void)e.step(v);
+      e.solve_cueing();
+      for (Eigen::Index k = 0; k < 6; ++k) out.push_back(e.output().legs_command.length[k]);
+    }
+    return out;
+  };
+  const std::vector<double> with = commands(true), without = commands(false);
+  double moved = 0.0;
+  for (std::size_t k = 0; k < without.size(); ++k) moved = std::max(moved, std::abs(without[k] - without[k % 6]));
+  REQUIRE(moved > 1e-3);  // the platform cues the ramp
+  CHECK(with == without);
+}
+
 TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, every leg inside its limits", "[mpc][slow]") {
   // 8 m/s² forward and 6 m/s² sideways for 6 s: a classical washout at these gains would
   // run the legs into the guard. The plan stays inside its own stroke (0.72 of each side)

@@ -201,6 +201,7 @@ class MpcCueing {
   // Solver side.
   Plan solver_prev_;                  // the last plan solved (the next linearisation)
   std::vector<double> u_pred_;        // the predicted vehicle input, (steps + 1) × 6
+  std::vector<double> trend_c_;       // the trend's T·(1 − e^(−t_k/T)) per step and axis, (steps + 1) × 6
   // Counters (loop: requests, late, fallback; solver: solves, failed, times).
   std::atomic<long> requests_n_{0}, late_n_{0}, fallback_n_{0}, solves_n_{0}, failed_n_{0}, rejected_n_{0};
   std::vector<std::uint32_t> solve_hist_;  // 10 µs bins, solver side

@@ -31,7 +31,7 @@ struct MpcParams {
   std::vector<int> blocks{1, 1, 1, 1, 1, 2, 2, 3, 4, 6, 8, 12, 16, 32, 50, 60};
   MpcPrediction prediction = MpcPrediction::Decay;
   double decay_time = 1.0;  ///< s, τ of MpcPrediction::Decay
-  /// Trend of the held sample (Hold and Decay; not Preview), per axis f_x, f_y, f_z, ω_x,
+  /// Trend of the held sample (Hold and Decay; never with Preview), per axis f_x, f_y, f_z, ω_x,
   /// ω_y, ω_z (s; 0: none): the prediction adds the sample's rate of change r, extrapolated
   /// and levelling off, so that u(t) = w(t)·(u₀ + r·T·(1 − e^(−t/T))) with w the hold or the
   /// decay. r is the step-to-step difference of the sample through two first-order low-passes
