@@ -101,10 +101,12 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("horizon"));
   e = bad("neutral_velocity = 0.05", "");
   CHECK_THAT(e.what(), Catch::Contains("neutral_velocity") && Catch::Contains("missing"));
-  // The false-cue dead-zone: optional (off when absent), six weights, a margin in [0.1, 1].
-  CHECK(c.mpc.false_cue_weight == std::array<double, 6>{0, 0, 0, 0, 0, 0});
+  // The false-cue dead-zone: optional (off when absent: MpcParams' default), six weights, a
+  // margin in [0.1, 1]. The shipped file has it on the perceived yaw rate alone.
+  CHECK(MpcParams{}.false_cue_weight == std::array<double, 6>{0, 0, 0, 0, 0, 0});
+  CHECK(c.mpc.false_cue_weight == std::array<double, 6>{0, 0, 0, 0, 0, 300});
   struct Case {
-    const char* line;  // added after terminal_velocity
+    const char* line;  // in place of the shipped line
     const char* key;
     const char* says;
   };
@@ -112,7 +114,8 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
                         Case{"false_cue = [1e4, 1e4]", "false_cue", "at least 6"},
                         Case{"false_cue = [0, 0, 0, 1e7, 0, 0]", "false_cue", "[0, 1e6]"},
                         Case{"false_cue_margin = 1.5", "false_cue_margin", "is 1.5 thresholds; must be in [0.1, 1]"}}) {
-    e = bad("terminal_velocity = 10.0", std::string("terminal_velocity = 10.0\n") + k.line);
+    const bool margin = std::string(k.key) == "false_cue_margin";
+    e = margin ? bad("false_cue_margin = 0.9", k.line) : bad("false_cue = [0.0, 0.0, 0.0, 0.0, 0.0, 3e2]", k.line);
     CHECK(e.key() == std::string("[mpc.weights] ") + k.key);
     CHECK_THAT(e.what(), Catch::Contains(k.says));
   }
