@@ -71,8 +71,9 @@ if(MOTIONCUE_BUILD_TESTS)
     engine/test_workspace_guard.cpp
     engine/test_engine.cpp
     tools/test_gnuplot.cpp
+    tools/test_timeseries_hdf5.cpp
   )
-  target_link_libraries(motioncue_tests PRIVATE motioncue_test_support)
+  target_link_libraries(motioncue_tests PRIVATE motioncue_test_support PkgConfig::LIBDEFLATE)
   motioncue_light_optimisation(motioncue_tests)
   catch_discover_tests(motioncue_tests ${_catch_spec})
 

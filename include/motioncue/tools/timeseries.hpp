@@ -14,6 +14,8 @@
 
 #include "motioncue/engine/engine_output.hpp"
 
+struct libdeflate_compressor;
+
 namespace motioncue::report {
 
 /// How a column is written as text: %.3f (time), an integer (codes, flags), or %.9g.
@@ -69,5 +71,14 @@ struct Hdf5Options {
 };
 std::unique_ptr<TimeseriesWriter> make_hdf5_timeseries_writer(const std::filesystem::path& file,
                                                               const Hdf5Options& options);
+
+/// How timeseries.h5 compresses a full chunk (its own, outside HDF5's filter pipeline; the
+/// result is what HDF5's shuffle + deflate filters read): the zlib stream of `planes` shuffled
+/// byte planes of n bytes each (`in`, plane j at j·n). Leading planes with a byte entropy of at
+/// least kStoredPlaneEntropy bits go in as stored deflate blocks, the rest is deflated with
+/// `compressor` (libdeflate). Returns the stream's size, 0 when `cap` is too small.
+inline constexpr double kStoredPlaneEntropy = 7.9;
+std::size_t zlib_with_stored_planes(libdeflate_compressor* compressor, const unsigned char* in, std::size_t n,
+                                    int planes, unsigned char* out, std::size_t cap);
 
 }  // namespace motioncue::report

@@ -2,7 +2,10 @@
 #include <hdf5.h>
 #include <libdeflate.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -65,6 +68,67 @@ void shuffle8(const unsigned char* in, std::size_t n, unsigned char* out) {
 
 constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 
+// Shannon entropy of a byte plane's values, bits per byte (8: as random as bytes get).
+double plane_entropy(const unsigned char* b, std::size_t n) {
+  std::uint32_t h[256] = {};
+  for (std::size_t i = 0; i < n; ++i) ++h[b[i]];
+  double e = 0.0;
+  for (std::uint32_t c : h)
+    if (c) {
+      const double q = double(c) / double(n);
+      e -= q * std::log2(q);
+    }
+  return e;
+}
+
+}  // namespace
+
+// The zlib stream (RFC 1950/1951) of a shuffled chunk of `planes` byte planes of n bytes each,
+// as HDF5's deflate filter reads it. The leading planes whose bytes are nearly random (the
+// mantissa's low bytes of a measured signal: entropy >= kStoredPlaneEntropy bits per byte,
+// which deflate would shrink by at most 1.3 % at most of its cost) go in as stored blocks,
+// copied; the rest is deflated by libdeflate as the stream's final part. A raw deflate
+// stream is a sequence of blocks, and a stored block ends on a byte boundary, so the two
+// parts join into one valid stream. Returns its size, or 0 when `cap` is too small.
+std::size_t zlib_with_stored_planes(libdeflate_compressor* c, const unsigned char* in, std::size_t n, int planes,
+                                    unsigned char* out, std::size_t cap) {
+  int stored = 0;
+  while (stored < planes && plane_entropy(in + std::size_t(stored) * n, n) >= kStoredPlaneEntropy) ++stored;
+  const std::size_t total = n * std::size_t(planes), raw = n * std::size_t(stored);
+  if (cap < 6) return 0;
+  std::size_t w = 0;
+  out[w++] = 0x78;  // CMF: deflate, 32 KiB window
+  out[w++] = 0x01;  // FLG: fastest, no dictionary ((0x78 · 256 + 0x01) % 31 == 0)
+  for (std::size_t at = 0; at < raw;) {
+    const std::size_t len = std::min<std::size_t>(65535, raw - at);
+    const bool last = at + len == raw && raw == total;
+    if (w + 5 + len > cap) return 0;
+    out[w++] = last ? 0x01 : 0x00;  // BFINAL, BTYPE = 00 (stored), padded to the byte
+    out[w++] = std::uint8_t(len & 0xff);
+    out[w++] = std::uint8_t(len >> 8);
+    out[w++] = std::uint8_t(~len & 0xff);
+    out[w++] = std::uint8_t((~len >> 8) & 0xff);
+    std::memcpy(out + w, in + at, len);
+    w += len;
+    at += len;
+  }
+  if (raw < total) {
+    if (w >= cap) return 0;
+    const std::size_t d = libdeflate_deflate_compress(c, in + raw, total - raw, out + w, cap - w);
+    if (d == 0) return 0;
+    w += d;
+  }
+  if (w + 4 > cap) return 0;
+  const std::uint32_t a = libdeflate_adler32(1, in, total);
+  out[w++] = std::uint8_t(a >> 24);
+  out[w++] = std::uint8_t(a >> 16);
+  out[w++] = std::uint8_t(a >> 8);
+  out[w++] = std::uint8_t(a);
+  return w;
+}
+
+namespace {
+
 class Hdf5Writer final : public TimeseriesWriter {
  public:
   Hdf5Writer(const std::filesystem::path& file, const Hdf5Options& o) : file_(file), chunk_(o.chunk_rows) {
@@ -80,7 +144,7 @@ class Hdf5Writer final : public TimeseriesWriter {
       compressor_.reset(libdeflate_alloc_compressor(o.deflate_level));
       if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
       shuffled_.resize(chunk_ * 8);
-      packed_.resize(libdeflate_zlib_compress_bound(compressor_.get(), chunk_ * 8));
+      packed_.resize(libdeflate_deflate_compress_bound(compressor_.get(), chunk_ * 8) + 5 * (chunk_ * 8 / 65535 + 2) + 6);
       as_integers_.resize(chunk_);
     }
     std::lock_guard<std::mutex> lock(hdf5_lock());
@@ -182,7 +246,7 @@ class Hdf5Writer final : public TimeseriesWriter {
         bytes = reinterpret_cast<const unsigned char*>(as_integers_.data());
       }
       shuffle8(bytes, chunk_, shuffled_.data());
-      const std::size_t n = libdeflate_zlib_compress(compressor_.get(), shuffled_.data(), chunk_ * 8, packed_.data(), packed_.size());
+      const std::size_t n = zlib_with_stored_planes(compressor_.get(), shuffled_.data(), chunk_, 8, packed_.data(), packed_.size());
       ok = n > 0;
       std::lock_guard<std::mutex> lock(hdf5_lock());
       ok = ok && H5Dset_extent(datasets_[k], &total) >= 0;
