@@ -6,6 +6,7 @@
 #include <libdeflate.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -50,8 +51,11 @@ TEST_CASE("timeseries.h5: a chunk's zlib stream with stored planes decodes to it
   };
   std::vector<Case> cases;
   {
-    std::vector<double> a(n), b(n), c(n), d(n);
+    std::vector<double> a(n), b(n), c(n), d(n), e(n);
+    std::uniform_int_distribution<std::uint64_t> bits;
     for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t r = bits(rng);
+      std::memcpy(&e[i], &r, 8);  // random bytes in every plane: the whole stream stored
       a[i] = 0.2 * std::sin(1e-3 * double(i)) + 1e-3 * noise(rng);  // a measured signal
       b[i] = 1.25;                                                    // a constant column
       c[i] = double(i % 7);                                           // a code
@@ -61,6 +65,7 @@ TEST_CASE("timeseries.h5: a chunk's zlib stream with stored planes decodes to it
     cases.push_back({"constant", b, false});
     cases.push_back({"small whole numbers", c, false});
     cases.push_back({"noise", d, true});
+    cases.push_back({"random bytes", e, true});
   }
   for (const Case& t : cases) {
     INFO(t.name);
@@ -84,7 +89,21 @@ TEST_CASE("timeseries.h5: a chunk's zlib stream with stored planes decodes to it
     const bool verbatim = z > 7 + 16 && std::memcmp(out.data() + 7, in.data(), 16) == 0 && out[2] == 0x00;
     CHECK(verbatim == t.some_stored);
   }
-  // Too small an output buffer: 0, never a write past it.
-  std::vector<unsigned char> in = shuffled(cases[3].v), tiny(1000);
+  // Too small an output buffer: 0, never a write past it; in the stored part, in the
+  // deflated part (room for the stored planes, 24 bytes short of the rest) and at the
+  // checksum (2 bytes short). Nothing to write: 0.
+  const std::vector<unsigned char> in = shuffled(cases[0].v);
+  std::vector<unsigned char> full(2 * in.size()), tiny(1000);
+  const std::size_t z = zlib_with_stored_planes(k.c, in.data(), n, 8, full.data(), full.size());
+  REQUIRE(z > 1000);
   CHECK(zlib_with_stored_planes(k.c, in.data(), n, 8, tiny.data(), tiny.size()) == 0);
+  for (std::size_t short_by : {std::size_t(24), std::size_t(2)}) {
+    std::vector<unsigned char> buf(z - short_by + 64, 0xAB);  // 64 guard bytes past the cap
+    CHECK(zlib_with_stored_planes(k.c, in.data(), n, 8, buf.data(), z - short_by) == 0);
+    bool guard_intact = true;
+    for (std::size_t i = z - short_by; i < buf.size(); ++i) guard_intact = guard_intact && buf[i] == 0xAB;
+    CHECK(guard_intact);
+  }
+  CHECK(zlib_with_stored_planes(k.c, in.data(), 0, 8, tiny.data(), tiny.size()) == 0);
+  CHECK(zlib_with_stored_planes(k.c, in.data(), n, 0, tiny.data(), tiny.size()) == 0);
 }

@@ -89,9 +89,12 @@ double plane_entropy(const unsigned char* b, std::size_t n) {
 // which deflate would shrink by at most 1.3 % at most of its cost) go in as stored blocks,
 // copied; the rest is deflated by libdeflate as the stream's final part. A raw deflate
 // stream is a sequence of blocks, and a stored block ends on a byte boundary, so the two
-// parts join into one valid stream. Returns its size, or 0 when `cap` is too small.
+// parts join into one valid stream. Returns its size, or 0 when `cap` is too small or there is
+// nothing to write. (The entropy estimate is biased low on short planes: below about 4 096
+// bytes a random plane measures under 7.9 bits and is deflated, which costs only time.)
 std::size_t zlib_with_stored_planes(libdeflate_compressor* c, const unsigned char* in, std::size_t n, int planes,
                                     unsigned char* out, std::size_t cap) {
+  if (n == 0 || planes <= 0) return 0;
   int stored = 0;
   while (stored < planes && plane_entropy(in + std::size_t(stored) * n, n) >= kStoredPlaneEntropy) ++stored;
   const std::size_t total = n * std::size_t(planes), raw = n * std::size_t(stored);
@@ -144,7 +147,10 @@ class Hdf5Writer final : public TimeseriesWriter {
       compressor_.reset(libdeflate_alloc_compressor(o.deflate_level));
       if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
       shuffled_.resize(chunk_ * 8);
-      packed_.resize(libdeflate_deflate_compress_bound(compressor_.get(), chunk_ * 8) + 5 * (chunk_ * 8 / 65535 + 2) + 6);
+      // Stored planes, their block headers, then the deflated rest: libdeflate's bound of the
+      // whole chunk plus a whole chunk's worth, whatever its bound formula.
+      packed_.resize(libdeflate_deflate_compress_bound(compressor_.get(), chunk_ * 8) + chunk_ * 8 +
+                     5 * (chunk_ * 8 / 65535 + 2) + 6);
       as_integers_.resize(chunk_);
     }
     std::lock_guard<std::mutex> lock(hdf5_lock());
