@@ -78,7 +78,7 @@ std::unique_ptr<TimeseriesWriter> make_hdf5_timeseries_writer(const std::filesys
 /// least kStoredPlaneEntropy bits go in as stored deflate blocks, the rest is deflated with
 /// `compressor` (libdeflate). Returns the stream's size, 0 when `cap` is too small or n or
 /// `planes` is 0.
-inline constexpr double kStoredPlaneEntropy = 7.9;
+inline constexpr double kStoredPlaneEntropy = 7.5;
 std::size_t zlib_with_stored_planes(libdeflate_compressor* compressor, const unsigned char* in, std::size_t n,
                                     int planes, unsigned char* out, std::size_t cap);
 

@@ -86,7 +86,7 @@ double plane_entropy(const unsigned char* b, std::size_t n) {
 // The zlib stream (RFC 1950/1951) of a shuffled chunk of `planes` byte planes of n bytes each,
 // as HDF5's deflate filter reads it. The leading planes whose bytes are nearly random (the
 // mantissa's low bytes of a measured signal: entropy >= kStoredPlaneEntropy bits per byte,
-// which deflate would shrink by at most 1.3 % at most of its cost) go in as stored blocks,
+// which deflate would shrink by a few per cent at most of its cost) go in as stored blocks,
 // copied; the rest is deflated by libdeflate as the stream's final part. A raw deflate
 // stream is a sequence of blocks, and a stored block ends on a byte boundary, so the two
 // parts join into one valid stream. Returns its size, or 0 when `cap` is too small or there is

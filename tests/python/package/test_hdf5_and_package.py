@@ -70,6 +70,22 @@ def test_hdf5_without_compression_holds_the_same_bits(cli, source_dir, tmp_path)
             assert b[name].chunks is not None, name
             assert np.array_equal(a[name][:], b[name][:]), name
     assert (tmp_path / "z0" / "timeseries.h5").stat().st_size > (tmp_path / "z1" / "timeseries.h5").stat().st_size
+    # The full chunk's stream as stored (docs/engine.md): for a measured signal its random low
+    # byte planes are stored deflate blocks (the block header right after the zlib header is
+    # 0x00: not final, stored), and zlib's own inflate, which HDF5's filter calls, reads it
+    # to the shuffled bytes of the uncompressed file's chunk.
+    import zlib
+    with h5py.File(tmp_path / "z1" / "timeseries.h5", "r") as a, h5py.File(tmp_path / "z0" / "timeseries.h5", "r") as b:
+        stored = 0
+        for name in ("leg1_length_m", "head_x_m", "perceived_f_sim_x_mps2", "guard_active"):
+            mask, stream = a[name].id.read_direct_chunk((0,))
+            assert mask == 0, name
+            raw = np.asarray(b[name][: a[name].chunks[0]]).tobytes()
+            n = len(raw) // 8
+            shuffled = bytes(raw[i * 8 + j] for j in range(8) for i in range(n))
+            assert zlib.decompress(stream) == shuffled, name
+            stored += stream[2] == 0x00
+        assert stored >= 2  # the three signals (the flag column deflates whole)
     r = subprocess.run([cli, "replay", "--scenario", str(source_dir / "config/scenarios/thesis_case2.toml"), "--out",
                         str(tmp_path / "bad"), "--format", "hdf5", "--hdf5-deflate", "10"], capture_output=True, text=True)
     assert r.returncode != 0 and "--hdf5-deflate" in r.stderr and not (tmp_path / "bad").exists()
