@@ -94,6 +94,12 @@ struct MpcParams {
       if (t > 0.0) return true;
     return false;
   }
+  /// The trend's reach at step k of the horizon on `axis`, T·(1 − e^(−k·step/T)) (s; 0
+  /// without a trend there): the predicted input is w_k·(u₀ + r·trend_gain).
+  double trend_gain(int axis, int k) const noexcept {
+    const double T = trend_time[std::size_t(axis)];
+    return has_trend() && T > 0.0 ? T * -std::expm1(-k * step / T) : 0.0;
+  }
 
   int horizon_steps() const noexcept {
     int n = 0;

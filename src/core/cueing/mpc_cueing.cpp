@@ -54,10 +54,7 @@ MpcCueing::MpcCueing(const MpcParams& p, const WashoutParams& reference, const P
   u_pred_.assign(std::size_t(horizon_ + 1) * 6, 0.0);
   trend_c_.assign(std::size_t(horizon_ + 1) * 6, 0.0);
   for (int k = 0; k <= horizon_; ++k)
-    for (int i = 0; i < 6; ++i) {
-      const double T = p.trend_time[std::size_t(i)];
-      if (T > 0.0) trend_c_[std::size_t(6 * k + i)] = T * -std::expm1(-k * p.step / T);
-    }
+    for (int i = 0; i < 6; ++i) trend_c_[std::size_t(6 * k + i)] = p.trend_gain(i, k);
   solve_hist_.assign(kHistBins, 0);
   for (int i = 0; i < 15; ++i) rest_[i] = qp_->rest_state()[i];
   reset();
@@ -243,17 +240,15 @@ bool MpcCueing::solve() {
   } else {
     // Hold or decay, each axis with its trend: u_k = w_k·(u₀ + r·c_k), c_k = T·(1 − e^(−t_k/T))
     // (from the application tick; the delay is carried with u₀ held, as in the QP). The
-    // extrapolation is clamped to the input limits, as the preview is. Not in preview mode,
-    // even when it has no recorded future to read and falls back to the hold here.
+    // extrapolation is clamped to the input limits, as the preview is. Not in preview mode
+    // (trend_c_ is 0 there), even when it has no recorded future and falls back to the hold.
     const double decay = p_.prediction == MpcPrediction::Decay ? std::exp(-p_.step / p_.decay_time) : 1.0;
-    const bool trend = p_.has_trend();
     double w = 1.0;
     for (int k = 0; k <= N; ++k, w *= decay)
       for (int i = 0; i < 6; ++i) {
         const double c = trend_c_[std::size_t(6 * k + i)];
         u_pred_[std::size_t(6 * k + i)] =
-            trend && c > 0.0
-                ? w * clampv(r.veh_input[i] + r.veh_rate[i] * c, i < 3 ? lim.specific_force : lim.angular_rate)
+            c > 0.0 ? w * clampv(r.veh_input[i] + r.veh_rate[i] * c, i < 3 ? lim.specific_force : lim.angular_rate)
                 : w * r.veh_input[i];
       }
   }

@@ -534,10 +534,7 @@ MpcCueing::LinearLaw MpcQp::linear_law() const {
   // The trend's input at step k per unit rate: w_k·T·(1 − e^(−k·Ts/T)) on each axis with one.
   const auto trend = [&](int k, double w) {
     Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int i = 0; i < 6; ++i) {
-      const double T = p_.trend_time[std::size_t(i)];
-      if (T > 0.0) c(i, i) = w * T * -std::expm1(-k * Ts_ / T);
-    }
+    for (int i = 0; i < 6; ++i) c(i, i) = w * p_.trend_gain(i, k);
     return c;
   };
   const bool has_trend = p_.has_trend();
