@@ -107,3 +107,93 @@ TEST_CASE("timeseries.h5: a chunk's zlib stream with stored planes decodes to it
   CHECK(zlib_with_stored_planes(k.c, in.data(), 0, 8, tiny.data(), tiny.size()) == 0);
   CHECK(zlib_with_stored_planes(k.c, in.data(), n, 0, tiny.data(), tiny.size()) == 0);
 }
+
+// The level-1 form (zlib_fast_planes): plane by plane, stored or a fixed-Huffman block of
+// literals and runs. It must decode to the very bytes, with every run length deflate's length
+// codes cover (3..258, their extra bits, and runs longer than 258), planes longer than a stored
+// block's 65 535 bytes, and in no more room than zlib_fast_planes_bound says.
+TEST_CASE("timeseries.h5: the level-1 stream of stored and run-length planes decodes to its bytes", "[tools][hdf5]") {
+  Codec k;
+  REQUIRE(k.d);
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  auto decode = [&](const std::vector<unsigned char>& z, std::size_t bytes) {
+    std::vector<unsigned char> back(bytes + 1);
+    std::size_t got = 0;
+    const bool ok = libdeflate_zlib_decompress(k.d, z.data(), z.size(), back.data(), back.size(), &got) == LIBDEFLATE_SUCCESS;
+    back.resize(ok ? got : 0);
+    return back;
+  };
+  auto encode = [](const std::vector<unsigned char>& in, std::size_t n, int planes) {
+    std::vector<unsigned char> out(zlib_fast_planes_bound(n, planes));
+    out.resize(zlib_fast_planes(in.data(), n, planes, out.data(), out.size()));
+    return out;
+  };
+  SECTION("columns of a drive") {
+    const std::size_t n = 16384;
+    std::vector<double> signal(n), constant(n, 1.25), flags(n), random(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      signal[i] = 0.2 * std::sin(1e-3 * double(i)) + 1e-3 * noise(rng);
+      flags[i] = i < 5000 ? 0.0 : (i < 9000 ? 4.0 : 6.0);
+      const std::uint64_t r = bits(rng);
+      std::memcpy(&random[i], &r, 8);
+    }
+    struct Case {
+      const char* name;
+      const std::vector<double>* v;
+      std::size_t max_bytes;  // what it must shrink to at least
+    };
+    for (const Case& t : {Case{"signal with noise", &signal, 7 * n}, Case{"constant", &constant, 2000},
+                          Case{"a flag's three values", &flags, 2000}, Case{"random bytes", &random, 8 * n + 64}}) {
+      INFO(t.name);
+      const std::vector<unsigned char> in = shuffled(*t.v);
+      const std::vector<unsigned char> z = encode(in, n, 8);
+      REQUIRE(!z.empty());
+      INFO("stream " << z.size() << " bytes of " << in.size());
+      CHECK(z.size() <= t.max_bytes);
+      CHECK(decode(z, in.size()) == in);
+    }
+    // The noisy signal's lowest plane is random: stored, so copied right after the zlib
+    // header and the stored block's five header bytes.
+    const std::vector<unsigned char> in = shuffled(signal);
+    const std::vector<unsigned char> z = encode(in, n, 8);
+    REQUIRE(z.size() > 7 + 16);
+    CHECK(z[2] == 0x00);
+    CHECK(std::memcmp(z.data() + 7, in.data(), 16) == 0);
+  }
+  SECTION("runs of every length, one plane") {
+    std::vector<unsigned char> in;
+    std::uniform_int_distribution<int> value(0, 255);
+    for (std::size_t len = 1; len <= 800; ++len) in.insert(in.end(), len, static_cast<unsigned char>(value(rng)));
+    for (std::size_t len : {258u, 259u, 260u, 261u, 516u, 517u, 518u, 519u}) in.insert(in.end(), len, 0x90);
+    const std::vector<unsigned char> z = encode(in, in.size(), 1);
+    REQUIRE(!z.empty());
+    CHECK(z.size() < in.size() / 20);
+    CHECK(decode(z, in.size()) == in);
+  }
+  SECTION("planes longer than a stored block") {
+    const std::size_t n = 70000;
+    std::vector<unsigned char> in(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      in[i] = static_cast<unsigned char>(bits(rng));             // random: stored in two blocks
+      in[n + i] = static_cast<unsigned char>(i / 1000);           // runs of 1000
+      in[2 * n + i] = static_cast<unsigned char>(bits(rng) & 1);  // short runs: no smaller coded, stored
+    }
+    const std::vector<unsigned char> z = encode(in, n, 3);
+    REQUIRE(!z.empty());
+    CHECK(z.size() < 2 * n + n / 10);
+    CHECK(decode(z, in.size()) == in);
+  }
+  SECTION("too little room, or nothing to write: 0, and nothing written") {
+    const std::size_t n = 4096;
+    std::vector<unsigned char> in(8 * n, 7);
+    std::vector<unsigned char> buf(zlib_fast_planes_bound(n, 8) + 64, 0xAB);
+    CHECK(zlib_fast_planes(in.data(), n, 8, buf.data(), zlib_fast_planes_bound(n, 8) - 1) == 0);
+    bool untouched = true;
+    for (unsigned char b : buf) untouched = untouched && b == 0xAB;
+    CHECK(untouched);
+    CHECK(zlib_fast_planes(in.data(), 0, 8, buf.data(), buf.size()) == 0);
+    CHECK(zlib_fast_planes(in.data(), n, 0, buf.data(), buf.size()) == 0);
+  }
+}

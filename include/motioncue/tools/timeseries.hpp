@@ -59,7 +59,8 @@ std::unique_ptr<TimeseriesWriter> make_csv_timeseries_writer(const std::filesyst
 
 /// timeseries.h5 (HDF5): one 1-D dataset per column at the file's root, named as the
 /// column, with the attribute "units"; float64, or int64 for the integer columns;
-/// chunked (`chunk_rows`) and compressed (shuffle + deflate level `deflate_level`, 0: none).
+/// chunked (`chunk_rows`) and compressed (shuffle + deflate; `deflate_level` 1: zlib_fast_planes,
+/// 2..9: libdeflate at that level after stored planes, 0: none).
 /// The root's attribute "columns" lists the names in order; `attributes` are added to the
 /// root as strings (name, source, config, ...), and "tick_s" / "decimate" as numbers.
 struct Hdf5Options {
@@ -81,5 +82,14 @@ std::unique_ptr<TimeseriesWriter> make_hdf5_timeseries_writer(const std::filesys
 inline constexpr double kStoredPlaneEntropy = 7.5;
 std::size_t zlib_with_stored_planes(libdeflate_compressor* compressor, const unsigned char* in, std::size_t n,
                                     int planes, unsigned char* out, std::size_t cap);
+
+/// The level-1 form, what `--format hdf5` writes by default: each of the `planes` byte planes
+/// as whichever is smaller of a stored block (copied) and a fixed-Huffman block of literals and
+/// runs of equal bytes (matches at distance 1); no match search, no Huffman table built. One
+/// zlib stream. Returns its size, 0 when `cap` is below zlib_fast_planes_bound(n, planes) or n
+/// or `planes` is 0.
+std::size_t zlib_fast_planes(const unsigned char* in, std::size_t n, int planes, unsigned char* out, std::size_t cap);
+/// The room zlib_fast_planes needs (its worst case: every byte a 9-bit literal, or stored).
+std::size_t zlib_fast_planes_bound(std::size_t n, int planes);
 
 }  // namespace motioncue::report

@@ -59,14 +59,27 @@ void number_attribute(hid_t obj, const std::string& name, double value) {
   check(rc, "attribute " + name);
 }
 
-// HDF5's shuffle filter: byte j of element i goes to j * n + i (the planes of equal
-// significance together, which deflate then finds runs in).
-void shuffle8(const unsigned char* in, std::size_t n, unsigned char* out) {
-  for (std::size_t j = 0; j < 8; ++j)
-    for (std::size_t i = 0; i < n; ++i) out[j * n + i] = in[i * 8 + j];
-}
-
 constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
+// Eight 8-byte values to their eight byte planes at once (an 8 × 8 byte transpose in three
+// rounds of block swaps): afterwards x[j] holds byte j of every value, value i in byte i.
+inline void transpose8x8(std::uint64_t x[8]) {
+  for (int i = 0; i < 4; ++i) {
+    const std::uint64_t t = ((x[i] >> 32) ^ x[i + 4]) & 0x00000000FFFFFFFFull;
+    x[i] ^= t << 32;
+    x[i + 4] ^= t;
+  }
+  for (int i : {0, 1, 4, 5}) {
+    const std::uint64_t t = ((x[i] >> 16) ^ x[i + 2]) & 0x0000FFFF0000FFFFull;
+    x[i] ^= t << 16;
+    x[i + 2] ^= t;
+  }
+  for (int i : {0, 2, 4, 6}) {
+    const std::uint64_t t = ((x[i] >> 8) ^ x[i + 1]) & 0x00FF00FF00FF00FFull;
+    x[i] ^= t << 8;
+    x[i + 1] ^= t;
+  }
+}
 
 // Shannon entropy of a byte plane's values, bits per byte (8: as random as bytes get).
 double plane_entropy(const unsigned char* b, std::size_t n) {
@@ -132,6 +145,173 @@ std::size_t zlib_with_stored_planes(libdeflate_compressor* c, const unsigned cha
 
 namespace {
 
+// Deflate's bits go out least significant first; its Huffman codes most significant first,
+// so a code is written bit-reversed.
+constexpr std::uint32_t reversed(std::uint32_t code, unsigned len) {
+  std::uint32_t r = 0;
+  for (unsigned i = 0; i < len; ++i) r |= ((code >> i) & 1u) << (len - 1 - i);
+  return r;
+}
+
+// The fixed Huffman code of RFC 1951 §3.2.6 as bits ready to write: a literal byte, and a
+// match of length 3..258 at distance 1 (its length symbol, extra bits and the distance
+// code 0, five zero bits).
+struct FixedCode {
+  std::uint32_t lit[256] = {};
+  std::uint8_t lit_len[256] = {};
+  std::uint32_t run[259] = {};
+  std::uint8_t run_len[259] = {};
+  constexpr FixedCode() {
+    for (unsigned v = 0; v < 256; ++v) {
+      if (v < 144) {
+        lit[v] = reversed(0x30 + v, 8);
+        lit_len[v] = 8;
+      } else {
+        lit[v] = reversed(0x190 + (v - 144), 9);
+        lit_len[v] = 9;
+      }
+    }
+    constexpr unsigned base[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                   31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+    constexpr unsigned extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+    for (unsigned L = 3; L <= 258; ++L) {
+      unsigned s = 0;
+      while (s + 1 < 29 && base[s + 1] <= L) ++s;  // 258 is symbol 285, never 284 + 31
+      const unsigned sym = 257 + s;
+      const unsigned len = sym <= 279 ? 7 : 8;
+      const std::uint32_t code = sym <= 279 ? reversed(sym - 256, 7) : reversed(0xC0 + (sym - 280), 8);
+      run[L] = code | ((L - base[s]) << len);
+      run_len[L] = std::uint8_t(len + extra[s] + 5);
+    }
+  }
+};
+constexpr FixedCode kFixed{};
+
+// A little bit writer; the caller has made sure of the room (zlib_fast_planes_bound).
+struct BitWriter {
+  unsigned char* out;
+  std::size_t pos = 0;
+  std::uint64_t acc = 0;
+  unsigned n = 0;
+  void put(std::uint32_t bits, unsigned len) {
+    acc |= std::uint64_t(bits) << n;
+    n += len;
+    if (n >= 32) {
+      out[pos] = std::uint8_t(acc);
+      out[pos + 1] = std::uint8_t(acc >> 8);
+      out[pos + 2] = std::uint8_t(acc >> 16);
+      out[pos + 3] = std::uint8_t(acc >> 24);
+      pos += 4;
+      acc >>= 32;
+      n -= 32;
+    }
+  }
+  void align() {  // to the next byte boundary, with zero bits
+    while (n > 0) {
+      out[pos++] = std::uint8_t(acc);
+      acc >>= 8;
+      n = n >= 8 ? n - 8 : 0;
+    }
+    acc = 0;
+  }
+};
+
+// One plane of n bytes as stored blocks (at most 65 535 bytes each).
+void stored_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool last) {
+  for (std::size_t at = 0; at < n;) {
+    const std::size_t len = std::min<std::size_t>(65535, n - at);
+    w.put(last && at + len == n ? 1u : 0u, 3);  // BFINAL, BTYPE = 00 (stored)
+    w.align();
+    w.out[w.pos++] = std::uint8_t(len & 0xff);
+    w.out[w.pos++] = std::uint8_t(len >> 8);
+    w.out[w.pos++] = std::uint8_t(~len & 0xff);
+    w.out[w.pos++] = std::uint8_t((~len >> 8) & 0xff);
+    std::memcpy(w.out + w.pos, a + at, len);
+    w.pos += len;
+    at += len;
+  }
+}
+
+// One plane of n bytes as a fixed-Huffman block of literals and runs (a run: the byte once,
+// then matches at distance 1).
+void run_length_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool last) {
+  w.put(last ? 3u : 2u, 3);  // BFINAL, BTYPE = 01 (fixed Huffman)
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char v = a[i];
+    std::size_t j = i + 1;
+    const std::uint64_t pattern = 0x0101010101010101ull * v;
+    for (;;) {
+      if (j + 8 <= n) {
+        std::uint64_t word;
+        std::memcpy(&word, a + j, 8);
+        const std::uint64_t diff = word ^ pattern;
+        if (diff == 0) {
+          j += 8;
+          continue;
+        }
+        j += kLittleEndian ? std::size_t(__builtin_ctzll(diff)) / 8 : std::size_t(__builtin_clzll(diff)) / 8;
+        break;
+      }
+      while (j < n && a[j] == v) ++j;
+      break;
+    }
+    w.put(kFixed.lit[v], kFixed.lit_len[v]);
+    std::size_t left = j - i - 1;
+    for (; left >= 258; left -= 258) w.put(kFixed.run[258], kFixed.run_len[258]);
+    if (left >= 3)
+      w.put(kFixed.run[left], kFixed.run_len[left]);
+    else
+      for (; left > 0; --left) w.put(kFixed.lit[v], kFixed.lit_len[v]);
+    i = j;
+  }
+  w.put(0, 7);  // end of block (symbol 256)
+}
+
+}  // namespace
+
+std::size_t zlib_fast_planes_bound(std::size_t n, int planes) {
+  if (planes <= 0) return 0;
+  // Per plane the larger of its two forms (9 bits a byte, or five header bytes per 65 535),
+  // plus the 3 header bits and the alignment of each; the zlib header and checksum.
+  const std::size_t fixed = (9 * n + 7) / 8 + 2, stored = n + 5 * (n / 65535 + 1) + 1;
+  return 2 + std::size_t(planes) * (std::max(fixed, stored) + 8) + 4 + 8;
+}
+
+// The zlib stream of `planes` shuffled byte planes of n bytes each, coded plane by plane as
+// whichever is smaller of a stored block (a random plane: copied) and a fixed-Huffman block of
+// literals and runs of equal bytes (a constant or slowly changing high byte: a run of 258 bytes
+// costs 13 bits). No search for matches, no Huffman table to build: a few nanoseconds a byte
+// (docs/engine.md). A plane with fewer than n/8 bytes equal to their predecessor is stored
+// without trying (its runs could not pay for the fixed code's 8.5 bits a literal).
+std::size_t zlib_fast_planes(const unsigned char* in, std::size_t n, int planes, unsigned char* out, std::size_t cap) {
+  if (n == 0 || planes <= 0 || cap < zlib_fast_planes_bound(n, planes)) return 0;
+  BitWriter w{out};
+  out[w.pos++] = 0x78;  // CMF: deflate, 32 KiB window
+  out[w.pos++] = 0x01;  // FLG: fastest, no dictionary ((0x78 · 256 + 0x01) % 31 == 0)
+  for (int p = 0; p < planes; ++p) {
+    const unsigned char* a = in + std::size_t(p) * n;
+    const bool last = p + 1 == planes;
+    std::size_t equal = 0;
+    for (std::size_t i = 1; i < n; ++i) equal += a[i] == a[i - 1];
+    if (8 * equal >= n) {
+      const BitWriter before = w;
+      run_length_plane(w, a, n, last);
+      if ((w.pos - before.pos) * 8 + w.n - before.n < 8 * n) continue;
+      w = before;  // no smaller than the bytes themselves: stored instead
+    }
+    stored_plane(w, a, n, last);
+  }
+  w.align();
+  const std::uint32_t adler = libdeflate_adler32(1, in, n * std::size_t(planes));
+  out[w.pos++] = std::uint8_t(adler >> 24);
+  out[w.pos++] = std::uint8_t(adler >> 16);
+  out[w.pos++] = std::uint8_t(adler >> 8);
+  out[w.pos++] = std::uint8_t(adler);
+  return w.pos;
+}
+
+namespace {
+
 class Hdf5Writer final : public TimeseriesWriter {
  public:
   Hdf5Writer(const std::filesystem::path& file, const Hdf5Options& o) : file_(file), chunk_(o.chunk_rows) {
@@ -139,20 +319,27 @@ class Hdf5Writer final : public TimeseriesWriter {
     if (o.deflate_level < 0 || o.deflate_level > 9)
       throw std::invalid_argument("HDF5 deflate_level " + std::to_string(o.deflate_level) + " is not in 0..9");
     const auto& table = timeseries_table();
-    buffer_.assign(table.size(), std::vector<double>(chunk_));
-    // Full chunks are compressed here with libdeflate (twice zlib's speed at level 1, the same
-    // zlib stream) and written as they are stored (H5Dwrite_chunk); the file is the one
-    // HDF5's own shuffle + deflate filters would write, read by any HDF5 reader.
+    // Chunks are compressed here (level 1: zlib_fast_planes; 2..9: libdeflate, twice zlib's
+    // speed, the same zlib stream) and written as they are stored (H5Dwrite_chunk); the file
+    // is one HDF5's own shuffle + deflate filters read, by any HDF5 reader.
     if (o.deflate_level > 0 && kLittleEndian) {
-      compressor_.reset(libdeflate_alloc_compressor(o.deflate_level));
-      if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
-      shuffled_.resize(chunk_ * 8);
+      compress_ = true;
+      if (o.deflate_level > 1) {
+        compressor_.reset(libdeflate_alloc_compressor(o.deflate_level));
+        if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
+      }
+      planes_.assign(table.size(), std::vector<unsigned char>(chunk_ * 8));
+      stage_.resize(8 * table.size());
+      for (std::size_t k = 0; k < table.size(); ++k)
+        if (table[k].kind == ColumnKind::Integer) integer_columns_.push_back(k);
+
       // Stored planes, their block headers, then the deflated rest: libdeflate's bound of the
-      // whole chunk plus a whole chunk's worth, whatever its bound formula.
-      packed_.resize(libdeflate_deflate_compress_bound(compressor_.get(), chunk_ * 8) + chunk_ * 8 +
-                     5 * (chunk_ * 8 / 65535 + 2) + 6);
-      as_integers_.resize(chunk_);
+      // whole chunk plus a whole chunk's worth, whatever its bound formula; or the fast code's.
+      packed_.resize(std::max(zlib_fast_planes_bound(chunk_, 8),
+                              (compressor_ ? libdeflate_deflate_compress_bound(compressor_.get(), chunk_ * 8) : 0) +
+                                  chunk_ * 8 + 5 * (chunk_ * 8 / 65535 + 2) + 6));
     }
+    if (!compress_) buffer_.assign(table.size(), std::vector<double>(chunk_));
     std::lock_guard<std::mutex> lock(hdf5_lock());
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as exceptions naming the file
     file_id_ = checked(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create " + file.string());
@@ -207,8 +394,23 @@ class Hdf5Writer final : public TimeseriesWriter {
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
   void write(const double* row) override {
-    for (std::size_t k = 0; k < buffer_.size(); ++k) buffer_[k][filled_] = row[k];
-    if (++filled_ == chunk_) flush();
+    if (!compress_) {
+      for (std::size_t k = 0; k < buffer_.size(); ++k) buffer_[k][filled_] = row[k];
+      if (++filled_ == chunk_) flush();
+      return;
+    }
+    // Compressed: rows gather in a stage of eight, whose columns then go to their byte planes
+    // eight bytes at a time (the shuffle, done as the rows come).
+    const std::size_t width = planes_.size();
+    std::uint64_t* r = stage_.data() + staged_ * width;
+    std::memcpy(r, row, width * sizeof(double));
+    for (std::size_t k : integer_columns_) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
+      const auto v = static_cast<std::int64_t>(row[k]);
+      std::memcpy(&r[k], &v, 8);
+    }
+    ++filled_;
+    if (++staged_ == 8 || filled_ == chunk_) unstage();
+    if (filled_ == chunk_) flush();
   }
 
   void close() override {
@@ -221,7 +423,7 @@ class Hdf5Writer final : public TimeseriesWriter {
  private:
   void flush() {
     if (filled_ == 0) return;
-    if (filled_ == chunk_ && compressor_) return flush_compressed();
+    if (compress_) return flush_compressed();
     std::lock_guard<std::mutex> lock(hdf5_lock());
     const hsize_t start = written_, count = filled_, total = written_ + filled_;
     const hid_t mem = H5Screate_simple(1, &count, nullptr);
@@ -239,20 +441,42 @@ class Hdf5Writer final : public TimeseriesWriter {
     filled_ = 0;
   }
 
-  // A full chunk of every column: shuffled and deflated here (outside the HDF5 lock, so
-  // parallel reports compress in parallel), then stored as it is.
-  void flush_compressed() {
-    const hsize_t start = written_, total = written_ + chunk_;
-    bool ok = true;
-    const auto& table = timeseries_table();
-    for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
-      const unsigned char* bytes = reinterpret_cast<const unsigned char*>(buffer_[k].data());
-      if (table[k].kind == ColumnKind::Integer) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
-        for (std::size_t i = 0; i < chunk_; ++i) as_integers_[i] = static_cast<std::int64_t>(buffer_[k][i]);
-        bytes = reinterpret_cast<const unsigned char*>(as_integers_.data());
+  // The staged rows to the byte planes of their columns.
+  void unstage() {
+    const std::size_t width = planes_.size(), base = filled_ - staged_;
+    if (staged_ == 8) {
+      for (std::size_t k = 0; k < width; ++k) {
+        std::uint64_t x[8];
+        for (std::size_t i = 0; i < 8; ++i) x[i] = stage_[i * width + k];
+        transpose8x8(x);
+        unsigned char* p = planes_[k].data() + base;
+        for (std::size_t j = 0; j < 8; ++j) std::memcpy(p + j * chunk_, &x[j], 8);
       }
-      shuffle8(bytes, chunk_, shuffled_.data());
-      const std::size_t n = zlib_with_stored_planes(compressor_.get(), shuffled_.data(), chunk_, 8, packed_.data(), packed_.size());
+    } else {
+      for (std::size_t k = 0; k < width; ++k)
+        for (std::size_t i = 0; i < staged_; ++i) {
+          unsigned char b[8];
+          std::memcpy(b, &stage_[i * width + k], 8);
+          for (std::size_t j = 0; j < 8; ++j) planes_[k][j * chunk_ + base + i] = b[j];
+        }
+    }
+    staged_ = 0;
+  }
+
+  // A chunk of every column: shuffled and compressed here (outside the HDF5 lock, so parallel
+  // reports compress in parallel), then stored as it is. The last chunk of a run is padded
+  // with zeros: HDF5 stores an edge chunk whole, and its rows past the extent are never read.
+  void flush_compressed() {
+    if (staged_ > 0) unstage();
+    const hsize_t start = written_, total = written_ + filled_;
+    bool ok = true;
+    for (std::size_t k = 0; k < datasets_.size() && ok; ++k) {
+      unsigned char* planes = planes_[k].data();
+      if (filled_ < chunk_)
+        for (std::size_t j = 0; j < 8; ++j) std::memset(planes + j * chunk_ + filled_, 0, chunk_ - filled_);
+      const std::size_t n =
+          compressor_ ? zlib_with_stored_planes(compressor_.get(), planes, chunk_, 8, packed_.data(), packed_.size())
+                      : zlib_fast_planes(planes, chunk_, 8, packed_.data(), packed_.size());
       ok = n > 0;
       std::lock_guard<std::mutex> lock(hdf5_lock());
       ok = ok && H5Dset_extent(datasets_[k], &total) >= 0;
@@ -280,9 +504,15 @@ class Hdf5Writer final : public TimeseriesWriter {
   struct FreeCompressor {
     void operator()(libdeflate_compressor* c) const noexcept { libdeflate_free_compressor(c); }
   };
-  std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor_;  // none: HDF5's own filters (or none at level 0)
-  std::vector<unsigned char> shuffled_, packed_;
-  std::vector<std::int64_t> as_integers_;
+  bool compress_ = false;  // chunks compressed here (else no filters: level 0, or a big-endian host's HDF5 filters)
+  std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor_;  // levels 2..9; none: zlib_fast_planes
+  // Compressed: per column one chunk's eight byte planes (HDF5's shuffle order), the stage of
+  // up to eight rows (integer columns as int64 bits) and the coded chunk.
+  std::vector<std::vector<unsigned char>> planes_;
+  std::vector<std::uint64_t> stage_;
+  std::vector<std::size_t> integer_columns_;
+  std::size_t staged_ = 0;
+  std::vector<unsigned char> packed_;
   std::size_t filled_ = 0;
   hsize_t written_ = 0;
 };

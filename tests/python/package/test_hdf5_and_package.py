@@ -28,8 +28,9 @@ def expected_unit(name: str) -> str:
 
 
 def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_path):
-    # Case 2's 20 000 rows: one full chunk of 16 384 (shuffled and deflated by libdeflate, stored
-    # as it is) and a partial one (HDF5's own shuffle and deflate filters): h5py reads both.
+    # Case 2's 20 000 rows: one full chunk of 16 384 and a partial one padded with zeros, both
+    # shuffled and coded by the writer itself (zlib_fast_planes) and stored as they are: h5py's
+    # own shuffle and deflate filters read both.
     replay(cli, source_dir, tmp_path / "csv", "--plant", "on")
     replay(cli, source_dir, tmp_path / "h5", "--plant", "on", "--format", "hdf5")
     assert not (tmp_path / "h5" / "timeseries.csv").exists()
@@ -63,12 +64,17 @@ def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_pa
 def test_hdf5_without_compression_holds_the_same_bits(cli, source_dir, tmp_path):
     replay(cli, source_dir, tmp_path / "z1", "--plant", "off", "--format", "hdf5")
     replay(cli, source_dir, tmp_path / "z0", "--plant", "off", "--format", "hdf5", "--hdf5-deflate", "0")
-    with h5py.File(tmp_path / "z1" / "timeseries.h5", "r") as a, h5py.File(tmp_path / "z0" / "timeseries.h5", "r") as b:
-        assert list(a.attrs["columns"]) == list(b.attrs["columns"])
+    replay(cli, source_dir, tmp_path / "z6", "--plant", "off", "--format", "hdf5", "--hdf5-deflate", "6")
+    with h5py.File(tmp_path / "z1" / "timeseries.h5", "r") as a, h5py.File(tmp_path / "z0" / "timeseries.h5", "r") as b, \
+            h5py.File(tmp_path / "z6" / "timeseries.h5", "r") as c:
+        assert list(a.attrs["columns"]) == list(b.attrs["columns"]) == list(c.attrs["columns"])
         for name in a.attrs["columns"]:
             assert a[name].compression == "gzip" and b[name].compression is None and not b[name].shuffle, name
+            assert c[name].compression == "gzip" and c[name].shuffle, name
             assert b[name].chunks is not None, name
-            assert np.array_equal(a[name][:], b[name][:]), name
+            assert np.array_equal(a[name][:], b[name][:]) and np.array_equal(c[name][:], b[name][:]), name
+    # Level 6 (libdeflate after the stored planes) is smaller than level 1 (runs only).
+    assert (tmp_path / "z6" / "timeseries.h5").stat().st_size < (tmp_path / "z1" / "timeseries.h5").stat().st_size
     assert (tmp_path / "z0" / "timeseries.h5").stat().st_size > (tmp_path / "z1" / "timeseries.h5").stat().st_size
     # The full chunk's stream as stored (docs/engine.md): for a measured signal its random low
     # byte planes are stored deflate blocks (the block header right after the zlib header is
@@ -85,7 +91,7 @@ def test_hdf5_without_compression_holds_the_same_bits(cli, source_dir, tmp_path)
             shuffled = bytes(raw[i * 8 + j] for j in range(8) for i in range(n))
             assert zlib.decompress(stream) == shuffled, name
             stored += stream[2] == 0x00
-        assert stored >= 2  # the three signals (the flag column deflates whole)
+        assert stored >= 2  # the three signals (the flag column's planes are runs)
     r = subprocess.run([cli, "replay", "--scenario", str(source_dir / "config/scenarios/thesis_case2.toml"), "--out",
                         str(tmp_path / "bad"), "--format", "hdf5", "--hdf5-deflate", "10"], capture_output=True, text=True)
     assert r.returncode != 0 and "--hdf5-deflate" in r.stderr and not (tmp_path / "bad").exists()
