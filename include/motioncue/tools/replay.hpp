@@ -95,6 +95,7 @@ class ReplayScorer {
   ReplaySummary s_;
   double engine_seconds_ = 0.0;
   LegVector lmin_ = LegVector::Constant(1e9), lmax_ = LegVector::Constant(-1e9);
+  double max_sin2_ = 0.0;  // the largest |skew part of R_actual R_commandᵀ|² so far (4 sin² of the angle)
   PerceptionErrorScorer perception_;
 };
 

@@ -93,8 +93,17 @@ void ReplayScorer::add(const EngineOutput& o, double step_seconds) noexcept {
   s.max_leg_length_error_m = std::max(s.max_leg_length_error_m, (o.plant.length - o.legs_command.length).cwiseAbs().maxCoeff());
   s.max_position_error_m =
       std::max(s.max_position_error_m, (o.actual.pose.p_NoPo_B - o.command.pose.p_NoPo_B).cwiseAbs().maxCoeff());
-  s.max_angle_error_rad =
-      std::max(s.max_angle_error_rad, vector_from_rotation(o.actual.pose.R_BP * o.command.pose.R_BP.transpose()).norm());
+  {
+    // The angle (a log map: acos, sin) only where it may be a new largest: |w|, w the skew part
+    // of R, is 2 sin θ, increasing with θ up to 90° (trace >= 1); the slack of 1e-6 is far
+    // beyond rounding, so the maximum is the one every tick's angle would give. w = 0 below
+    // 90° is θ = 0.
+    const Matrix3 R = o.actual.pose.R_BP * o.command.pose.R_BP.transpose();
+    const double q = Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)).squaredNorm();
+    if (R.trace() < 1.0 || (q > 0.0 && q >= max_sin2_ * (1.0 - 1e-6)))
+      s.max_angle_error_rad = std::max(s.max_angle_error_rad, vector_from_rotation(R).norm());
+    max_sin2_ = std::max(max_sin2_, q);
+  }
   s.min_stroke_margin_m = std::min(s.min_stroke_margin_m, o.stroke_margin);
   s.max_leg_force_N = std::max(s.max_leg_force_N, o.force.cwiseAbs().maxCoeff());
   lmin_ = lmin_.cwiseMin(o.legs_command.length);
