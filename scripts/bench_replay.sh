@@ -22,7 +22,7 @@ drive() {  # seconds -> file
   [[ -f "$f" ]] || "$py" "$here/scripts/seeded_drive.py" --seed 1 --duration-s "$1" --out "$f"
   echo "$f"
 }
-# Runs a replay on one core; prints "peak_rss_MiB run_rtf engine_rtf".
+# Runs a replay on one core; prints "peak_rss_MiB run_rtf engine_rtf engine_wall_s".
 measure() {
   local dir=$1; shift
   rm -rf "$dir"
@@ -35,16 +35,24 @@ rss = int(pathlib.Path(str(d) + ".rss").read_text().split()[-1]) / 1024
 print(f"{rss:.1f} {s['run_real_time_factor']:.0f} {s['real_time_factor']:.0f} {s['engine_wall_time_s']:.3f}")
 PY
 }
+# The same, three times: the run of the median whole-run real-time factor, and the spread.
+# (Single runs on this shared machine spread by up to +-30 %.)
+measure3() {
+  local dir=$1; shift
+  local runs=()
+  for i in 1 2 3; do runs+=("$(measure "$dir" "$@")"); done
+  printf '%s\n' "${runs[@]}" | sort -k2,2n | awk '{r[NR]=$0; f[NR]=$2} END {print r[2] "  (run x of 3: " f[1] " " f[2] " " f[3] ")"}'
+}
 
 {
   echo "# replay at fleet scale, $(date -u +%F) on $(nproc) cores ($(uname -m)); one core per run (taskset)"
   echo "# run: peak_rss_MiB run_real_time_factor engine_real_time_factor engine_wall_time_s"
   h1=$(drive 3600)
   for plant in off on; do
-    echo "1h plant=$plant csv decimate 100: $(measure "$work/r1_$plant" --input "$h1" --plant "$plant" --decimate 100 --no-figures)"
-    echo "1h plant=$plant hdf5 every tick: $(measure "$work/h1_$plant" --input "$h1" --plant "$plant" --format hdf5 --no-figures)"
+    echo "1h plant=$plant csv decimate 100: $(measure3 "$work/r1_$plant" --input "$h1" --plant "$plant" --decimate 100 --no-figures)"
+    echo "1h plant=$plant hdf5 every tick: $(measure3 "$work/h1_$plant" --input "$h1" --plant "$plant" --format hdf5 --no-figures)"
   done
-  echo "1h plant=off hdf5 every tick, no compression: $(measure "$work/z1_off" --input "$h1" --plant off --format hdf5 --hdf5-deflate 0 --no-figures)"
+  echo "1h plant=off hdf5 every tick, no compression: $(measure3 "$work/z1_off" --input "$h1" --plant off --format hdf5 --hdf5-deflate 0 --no-figures)"
   echo "1h plant=off hdf5 every tick, figures: $(measure "$work/f1_off" --input "$h1" --plant off --format hdf5)"
   if [[ "${BENCH_LONG:-1}" == 1 ]]; then
     h10=$(drive 36000)
@@ -52,25 +60,32 @@ PY
       echo "10h plant=$plant csv decimate 100: $(measure "$work/r10_$plant" --input "$h10" --plant "$plant" --decimate 100 --no-figures)"
     done
   fi
-  # Python: the whole drive in one call vs the C++ replay's engine time (same drive, 600 s).
+  # Python: the whole drive in one call vs the C++ replay's engine time (same drive, 600 s),
+  # five pairs taken in turn. Across processes the host's speed drifts; within one call the
+  # ratio of its wall time to its own engine time (which matches the C++ replay's: the same
+  # code timed the same way) does not, and is the overhead the binding and its loop add.
   m10=$(drive 600)
   for plant in off on; do
-    cpp=$(measure "$work/p_$plant" --input "$m10" --plant "$plant" --decimate 100 --no-figures)
-    "${one_core[@]}" "$py" - "$m10" "$plant" "$cpp" <<'PY'
-import sys, time, statistics
+    "${one_core[@]}" "$py" - "$m10" "$plant" "$cli" "$work/p_$plant" <<'PY'
+import json, statistics, subprocess, sys
 import motioncue
-drive_file, plant, cpp = sys.argv[1], sys.argv[2], sys.argv[3].split()
+drive_file, plant, cli, out = sys.argv[1:5]
 config = motioncue.load_engine_config(plant=plant)
 drive = motioncue.load_vehicle_csv(drive_file, config.dt_s)
-calls, engine = [], []
-for _ in range(3):
+calls, own, cpp = [], [], []
+for _ in range(5):
     r = motioncue.run_drive(config, **drive, decimate=100)
     calls.append(r.call_time_s)
-    engine.append(r.engine_time_s)
-c = statistics.median(calls)
-print(f"600s plant={plant} python run_drive(decimate=100): call {c:.3f} s (median of 3), its engine time "
-      f"{statistics.median(engine):.3f} s; C++ replay engine time {float(cpp[3]):.3f} s: "
-      f"call/C++ engine = {c / float(cpp[3]):.3f}")
+    own.append(r.call_time_s / r.engine_time_s)
+    subprocess.run(["rm", "-rf", out], check=True)
+    subprocess.run([cli, "replay", "--quiet", "--out", out, "--input", drive_file, "--plant", plant, "--decimate", "100",
+                    "--no-figures"], check=True)
+    with open(out + "/summary.json") as f:
+        cpp.append(json.load(f)["engine_wall_time_s"])
+c, e = statistics.median(calls), statistics.median(cpp)
+print(f"600s plant={plant} python run_drive(decimate=100), 5 pairs: call {c:.3f} s, C++ replay engine time "
+      f"{e:.3f} s (medians): call/C++ engine = {c / e:.3f} (fastest of each: {min(calls) / min(cpp):.3f}); "
+      f"call / its own engine time = {statistics.median(own):.3f} (spread {min(own):.3f}-{max(own):.3f})")
 PY
   done
 } | tee "$out"

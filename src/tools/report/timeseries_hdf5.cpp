@@ -1,5 +1,8 @@
 // timeseries.h5: one chunked, compressed 1-D dataset per column (docs/replay.md).
 #include <hdf5.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <libdeflate.h>
 
 #include <algorithm>
@@ -60,25 +63,37 @@ void number_attribute(hid_t obj, const std::string& name, double value) {
 }
 
 constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+constexpr std::size_t kStageRows = 64;  // rows staged before their shuffle (a multiple of 16)
 
-// Eight 8-byte values to their eight byte planes at once (an 8 × 8 byte transpose in three
-// rounds of block swaps): afterwards x[j] holds byte j of every value, value i in byte i.
-inline void transpose8x8(std::uint64_t x[8]) {
-  for (int i = 0; i < 4; ++i) {
-    const std::uint64_t t = ((x[i] >> 32) ^ x[i + 4]) & 0x00000000FFFFFFFFull;
-    x[i] ^= t << 32;
-    x[i + 4] ^= t;
+// 16 consecutive 8-byte values (128 bytes at `in`) to their eight byte planes: plane j's 16
+// bytes (byte j of each value, in order) at out + j·stride. With SSE2, four rounds of byte
+// unpacks: each moves one bit of a byte's position from the register index into the lane,
+// and after four the lane is the value's index and the register the plane's (in the order
+// j0 j2 j1).
+inline void planes_of_16(const unsigned char* in, unsigned char* out, std::size_t stride) {
+#if defined(__SSE2__)
+  __m128i a[8], b[8];
+  for (int r = 0; r < 8; ++r) a[r] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 16 * r));
+  auto round = [](const __m128i* x, __m128i* y, int bit) {
+    for (int r = 0; r < 8; ++r) {
+      if (r & (1 << bit)) continue;
+      const int t = r | (1 << bit);
+      y[r] = _mm_unpacklo_epi8(x[r], x[t]);
+      y[t] = _mm_unpackhi_epi8(x[r], x[t]);
+    }
+  };
+  round(a, b, 2);
+  round(b, a, 1);
+  round(a, b, 0);
+  round(b, a, 2);
+  for (int j = 0; j < 8; ++j) {
+    const int r = ((j & 1) << 2) | (((j >> 2) & 1) << 1) | ((j >> 1) & 1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + std::size_t(j) * stride), a[r]);
   }
-  for (int i : {0, 1, 4, 5}) {
-    const std::uint64_t t = ((x[i] >> 16) ^ x[i + 2]) & 0x0000FFFF0000FFFFull;
-    x[i] ^= t << 16;
-    x[i + 2] ^= t;
-  }
-  for (int i : {0, 2, 4, 6}) {
-    const std::uint64_t t = ((x[i] >> 8) ^ x[i + 1]) & 0x00FF00FF00FF00FFull;
-    x[i] ^= t << 8;
-    x[i + 1] ^= t;
-  }
+#else
+  for (std::size_t j = 0; j < 8; ++j)
+    for (std::size_t i = 0; i < 16; ++i) out[j * stride + i] = in[8 * i + j];
+#endif
 }
 
 // Shannon entropy of a byte plane's values, bits per byte (8: as random as bytes get).
@@ -238,7 +253,12 @@ void run_length_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool 
   w.put(last ? 3u : 2u, 3);  // BFINAL, BTYPE = 01 (fixed Huffman)
   for (std::size_t i = 0; i < n;) {
     const unsigned char v = a[i];
-    std::size_t j = i + 1;
+    if (i + 1 == n || a[i + 1] != v) {  // a literal alone, the common case of a busy plane
+      w.put(kFixed.lit[v], kFixed.lit_len[v]);
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 2;
     const std::uint64_t pattern = 0x0101010101010101ull * v;
     for (;;) {
       if (j + 8 <= n) {
@@ -329,7 +349,7 @@ class Hdf5Writer final : public TimeseriesWriter {
         if (!compressor_) throw std::runtime_error("libdeflate: no memory for a compressor");
       }
       planes_.assign(table.size(), std::vector<unsigned char>(chunk_ * 8));
-      stage_.resize(8 * table.size());
+      stage_.resize(kStageRows * table.size());
       for (std::size_t k = 0; k < table.size(); ++k)
         if (table[k].kind == ColumnKind::Integer) integer_columns_.push_back(k);
 
@@ -399,17 +419,18 @@ class Hdf5Writer final : public TimeseriesWriter {
       if (++filled_ == chunk_) flush();
       return;
     }
-    // Compressed: rows gather in a stage of eight, whose columns then go to their byte planes
-    // eight bytes at a time (the shuffle, done as the rows come).
-    const std::size_t width = planes_.size();
-    std::uint64_t* r = stage_.data() + staged_ * width;
-    std::memcpy(r, row, width * sizeof(double));
+    // Compressed: rows gather, column by column, in a stage of 64 (36 KB, in cache), whose
+    // columns then go to their byte planes 16 rows at a time (the shuffle, done as the rows
+    // come; 64 rows fill a cache line of each plane at once).
+    const std::size_t width = planes_.size(), at = staged_;
+    double* stage = stage_.data();
+    for (std::size_t k = 0; k < width; ++k) stage[k * kStageRows + at] = row[k];
     for (std::size_t k : integer_columns_) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
       const auto v = static_cast<std::int64_t>(row[k]);
-      std::memcpy(&r[k], &v, 8);
+      std::memcpy(&stage[k * kStageRows + at], &v, 8);
     }
     ++filled_;
-    if (++staged_ == 8 || filled_ == chunk_) unstage();
+    if (++staged_ == kStageRows || filled_ == chunk_) unstage();
     if (filled_ == chunk_) flush();
   }
 
@@ -443,22 +464,16 @@ class Hdf5Writer final : public TimeseriesWriter {
 
   // The staged rows to the byte planes of their columns.
   void unstage() {
-    const std::size_t width = planes_.size(), base = filled_ - staged_;
-    if (staged_ == 8) {
-      for (std::size_t k = 0; k < width; ++k) {
-        std::uint64_t x[8];
-        for (std::size_t i = 0; i < 8; ++i) x[i] = stage_[i * width + k];
-        transpose8x8(x);
-        unsigned char* p = planes_[k].data() + base;
-        for (std::size_t j = 0; j < 8; ++j) std::memcpy(p + j * chunk_, &x[j], 8);
-      }
-    } else {
-      for (std::size_t k = 0; k < width; ++k)
-        for (std::size_t i = 0; i < staged_; ++i) {
-          unsigned char b[8];
-          std::memcpy(b, &stage_[i * width + k], 8);
-          for (std::size_t j = 0; j < 8; ++j) planes_[k][j * chunk_ + base + i] = b[j];
-        }
+    const std::size_t width = planes_.size(), base = filled_ - staged_, n = chunk_;  // locals: the stores below may alias members
+    const std::size_t blocks = staged_ / 16;
+    const unsigned char* stage = reinterpret_cast<const unsigned char*>(stage_.data());
+    std::vector<unsigned char>* planes = planes_.data();
+    for (std::size_t k = 0; k < width; ++k) {
+      const unsigned char* col = stage + k * kStageRows * 8;
+      unsigned char* p = planes[k].data() + base;
+      for (std::size_t b = 0; b < blocks; ++b) planes_of_16(col + 128 * b, p + 16 * b, n);
+      for (std::size_t i = 16 * blocks; i < staged_; ++i)  // the last rows of a run or chunk
+        for (std::size_t j = 0; j < 8; ++j) p[j * n + i] = col[8 * i + j];
     }
     staged_ = 0;
   }
@@ -509,7 +524,7 @@ class Hdf5Writer final : public TimeseriesWriter {
   // Compressed: per column one chunk's eight byte planes (HDF5's shuffle order), the stage of
   // up to eight rows (integer columns as int64 bits) and the coded chunk.
   std::vector<std::vector<unsigned char>> planes_;
-  std::vector<std::uint64_t> stage_;
+  std::vector<double> stage_;  // column by column, kStageRows rows each
   std::vector<std::size_t> integer_columns_;
   std::size_t staged_ = 0;
   std::vector<unsigned char> packed_;
