@@ -64,7 +64,7 @@ std::unique_ptr<TimeseriesWriter> make_csv_timeseries_writer(const std::filesyst
 /// The root's attribute "columns" lists the names in order; `attributes` are added to the
 /// root as strings (name, source, config, ...), and "tick_s" / "decimate" as numbers.
 struct Hdf5Options {
-  std::size_t chunk_rows = 16384;
+  std::size_t chunk_rows = 8192;
   int deflate_level = 1;
   double tick_s = 0.001;
   int decimate = 1;

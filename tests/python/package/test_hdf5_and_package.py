@@ -28,9 +28,9 @@ def expected_unit(name: str) -> str:
 
 
 def test_hdf5_time_series_equals_the_csv_of_the_same_run(cli, source_dir, tmp_path):
-    # Case 2's 20 000 rows: one full chunk of 16 384 and a partial one padded with zeros, both
+    # Case 2's 20 000 rows: two full chunks of 8 192 and a partial one padded with zeros, all
     # shuffled and coded by the writer itself (zlib_fast_planes) and stored as they are: h5py's
-    # own shuffle and deflate filters read both.
+    # own shuffle and deflate filters read them.
     replay(cli, source_dir, tmp_path / "csv", "--plant", "on")
     replay(cli, source_dir, tmp_path / "h5", "--plant", "on", "--format", "hdf5")
     assert not (tmp_path / "h5" / "timeseries.csv").exists()
