@@ -60,32 +60,40 @@ measure3() {
       echo "10h plant=$plant csv decimate 100: $(measure "$work/r10_$plant" --input "$h10" --plant "$plant" --decimate 100 --no-figures)"
     done
   fi
-  # Python: the whole drive in one call vs the C++ replay's engine time (same drive, 600 s),
-  # five pairs taken in turn. Across processes the host's speed drifts; within one call the
-  # ratio of its wall time to its own engine time (which matches the C++ replay's: the same
-  # code timed the same way) does not, and is the overhead the binding and its loop add.
+  # Python: the whole drive in one call vs the C++ replay's engine time (same drive, 600 s).
+  # Nine pairs taken in turn, each pair back to back (the host's speed drifts between runs):
+  # the C++ replay as a process (the CLI) and as the package's in-process call of the same
+  # library function (motioncue.replay); the median of the pairs' ratios, and the fastest call
+  # against the fastest replay.
   m10=$(drive 600)
   for plant in off on; do
     "${one_core[@]}" "$py" - "$m10" "$plant" "$cli" "$work/p_$plant" <<'PY'
-import json, statistics, subprocess, sys
+import json, shutil, statistics, subprocess, sys
 import motioncue
 drive_file, plant, cli, out = sys.argv[1:5]
 config = motioncue.load_engine_config(plant=plant)
 drive = motioncue.load_vehicle_csv(drive_file, config.dt_s)
-calls, own, cpp = [], [], []
-for _ in range(5):
-    r = motioncue.run_drive(config, **drive, decimate=100)
-    calls.append(r.call_time_s)
-    own.append(r.call_time_s / r.engine_time_s)
-    subprocess.run(["rm", "-rf", out], check=True)
-    subprocess.run([cli, "replay", "--quiet", "--out", out, "--input", drive_file, "--plant", plant, "--decimate", "100",
-                    "--no-figures"], check=True)
+def cpp_engine(in_process):
+    shutil.rmtree(out, ignore_errors=True)
+    if in_process:
+        motioncue.replay(config, "input", drive_file, out, decimate=100)
+    else:
+        subprocess.run([cli, "replay", "--quiet", "--out", out, "--input", drive_file, "--plant", plant, "--decimate",
+                        "100", "--no-figures"], check=True)
     with open(out + "/summary.json") as f:
-        cpp.append(json.load(f)["engine_wall_time_s"])
-c, e = statistics.median(calls), statistics.median(cpp)
-print(f"600s plant={plant} python run_drive(decimate=100), 5 pairs: call {c:.3f} s, C++ replay engine time "
-      f"{e:.3f} s (medians): call/C++ engine = {c / e:.3f} (fastest of each: {min(calls) / min(cpp):.3f}); "
-      f"call / its own engine time = {statistics.median(own):.3f} (spread {min(own):.3f}-{max(own):.3f})")
+        return json.load(f)["engine_wall_time_s"]
+for in_process in (False, True):
+    calls, cpp = [], []
+    for _ in range(9):
+        calls.append(motioncue.run_drive(config, **drive, decimate=100).call_time_s)
+        cpp.append(cpp_engine(in_process))
+    ratios = [c / e for c, e in zip(calls, cpp)]
+    how = "in-process motioncue.replay" if in_process else "CLI process"
+    print(f"600s plant={plant} python run_drive(decimate=100) vs C++ replay ({how}), 9 pairs: call "
+          f"{statistics.median(calls):.3f} s, C++ engine time {statistics.median(cpp):.3f} s (medians); "
+          f"call/C++ engine: median of pairs {statistics.median(ratios):.3f} (quartiles "
+          f"{statistics.quantiles(ratios, n=4)[0]:.3f}-{statistics.quantiles(ratios, n=4)[2]:.3f}), "
+          f"fastest/fastest {min(calls) / min(cpp):.3f}")
 PY
   done
 } | tee "$out"

@@ -152,7 +152,8 @@ class DriveResult:
     """summary.json's figures (SI, names with units)."""
     scores: PerceptionScores
     engine_time_s: float
-    """Wall time of the engine ticks alone (s)."""
+    """Wall time of the tick loop: the engine's ticks with their scoring, timed as a whole (s).
+    The C++ replay's engine_wall_time_s times each tick alone."""
     call_time_s: float
     """Wall time of the whole call (s)."""
     ticks: int

@@ -207,6 +207,9 @@ DriveResult run_drive_arrays(const EngineConfig& config, const Array& a_mps2, co
     std::vector<double> row(width);
     std::size_t i = 0, r = 0;
     const std::size_t step = std::size_t(decimate), stride = std::size_t(rows);
+    // The loop is timed as a whole: a clock read before and after every tick would cost 4 %
+    // of a plant-off tick (docs/python.md).
+    const auto loop_start = std::chrono::steady_clock::now();
     report::run_drive(engine, config, src, [&](const EngineOutput& o, double took) {
       scorer.add(o, took);
       if (timeseries && i % step == 0) {
@@ -215,7 +218,8 @@ DriveResult run_drive_arrays(const EngineConfig& config, const Array& a_mps2, co
         ++r;
       }
       ++i;
-    });
+    }, /*time_ticks=*/false);
+    scorer.add_engine_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
   }
   DriveResult res;
   const report::ReplaySummary s = scorer.summary(engine, 0.0);
@@ -478,7 +482,9 @@ PYBIND11_MODULE(_core, m) {
                     "Column name (with unit) -> 1-D array, every decimate-th tick; status, guard_active, engine_flags int64.")
       .def_readonly("summary", &DriveResult::summary, "summary.json's figures (SI, names with units).")
       .def_readonly("scores", &DriveResult::scores)
-      .def_readonly("engine_time_s", &DriveResult::engine_time_s, "Wall time of the engine ticks alone (s).")
+      .def_readonly("engine_time_s", &DriveResult::engine_time_s,
+                    "Wall time of the tick loop: the engine's ticks with their scoring, timed as a whole (s). "
+                    "The C++ replay's engine_wall_time_s times each tick alone.")
       .def_readonly("call_time_s", &DriveResult::call_time_s, "Wall time of the whole call (s).")
       .def_readonly("ticks", &DriveResult::ticks);
   m.def("run_drive", &run_drive_arrays, py::arg("config"), py::arg("a_mps2"), py::arg("w_radps"), py::kw_only(),

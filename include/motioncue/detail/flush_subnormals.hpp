@@ -11,7 +11,9 @@
 ///
 /// The caller's mode is restored when the scope ends (the exception flags raised inside stay
 /// raised, as without the scope). Two register accesses each way
-/// (x86-64: MXCSR's FTZ and DAZ bits; AArch64: FPCR.FZ); elsewhere a no-op.
+/// (x86-64: MXCSR's FTZ and DAZ bits; AArch64: FPCR.FZ); one read alone when the caller's
+/// mode flushes already (a replay's loop holds one scope over all its ticks: writing MXCSR
+/// four times a tick was 2 % of a plant-off tick); elsewhere a no-op.
 
 #include <cstdint>
 
@@ -26,19 +28,23 @@ class FlushSubnormals {
   FlushSubnormals() noexcept {
 #if defined(__SSE2__) || defined(_M_X64)
     saved_ = _mm_getcsr();
-    _mm_setcsr(saved_ | kFtzDaz);
+    changed_ = (saved_ & kFtzDaz) != kFtzDaz;
+    if (changed_) _mm_setcsr(saved_ | kFtzDaz);
 #elif defined(__aarch64__)
     __asm__ __volatile__("mrs %0, fpcr" : "=r"(saved_));
-    const std::uint64_t on = saved_ | kFz;
-    __asm__ __volatile__("msr fpcr, %0" : : "r"(on));
+    changed_ = (saved_ & kFz) == 0;
+    if (changed_) {
+      const std::uint64_t on = saved_ | kFz;
+      __asm__ __volatile__("msr fpcr, %0" : : "r"(on));
+    }
 #endif
   }
   ~FlushSubnormals() {
 #if defined(__SSE2__) || defined(_M_X64)
     // The caller's FTZ and DAZ bits back; the exception flags raised meanwhile stay raised.
-    _mm_setcsr((_mm_getcsr() & ~kFtzDaz) | (saved_ & kFtzDaz));
+    if (changed_) _mm_setcsr((_mm_getcsr() & ~kFtzDaz) | (saved_ & kFtzDaz));
 #elif defined(__aarch64__)
-    __asm__ __volatile__("msr fpcr, %0" : : "r"(saved_));
+    if (changed_) __asm__ __volatile__("msr fpcr, %0" : : "r"(saved_));
 #endif
   }
   FlushSubnormals(const FlushSubnormals&) = delete;
@@ -57,9 +63,11 @@ class FlushSubnormals {
 #if defined(__SSE2__) || defined(_M_X64)
   static constexpr unsigned kFtzDaz = 0x8040u;  // MXCSR bit 15 (flush to zero), bit 6 (denormals are zero)
   unsigned saved_ = 0;
+  bool changed_ = false;  // false: the caller's mode flushes already, nothing to set or restore
 #elif defined(__aarch64__)
   static constexpr std::uint64_t kFz = std::uint64_t(1) << 24;  // FPCR.FZ
   std::uint64_t saved_ = 0;
+  bool changed_ = false;
 #endif
 };
 

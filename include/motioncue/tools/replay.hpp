@@ -89,6 +89,8 @@ class ReplayScorer {
   ReplaySummary summary(const Engine& engine, double run_wall_time_s) const;
   long ticks() const noexcept { return s_.ticks; }
   double engine_seconds() const noexcept { return engine_seconds_; }
+  /// Engine time measured elsewhere (a loop timed as a whole), s.
+  void add_engine_seconds(double s) noexcept { engine_seconds_ += s; }
 
  private:
   EngineConfig config_;
@@ -102,8 +104,10 @@ class ReplayScorer {
 /// Feeds `source` to `engine` tick by tick (step(), then the MPC's inline solve), calling
 /// `on_tick(output, step_seconds)` after each; with MPC preview, the MPC sees the recorded
 /// future through a look-ahead window of the stream (constant memory). Returns the ticks run.
+/// `time_ticks` false: no clock read per tick (two cost ~60 ns, 4 % of a plant-off tick), and
+/// step_seconds is 0.
 long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& source,
-               const std::function<void(const EngineOutput&, double)>& on_tick);
+               const std::function<void(const EngineOutput&, double)>& on_tick, bool time_ticks = true);
 
 /// The drive of `motioncue replay --scenario PATH` (kind "scenario") or `--input PATH` (kind
 /// "input": a vehicle CSV), streamed, sampled at the configuration's tick: the file's header and

@@ -319,7 +319,7 @@ class StatesSource final : public VehicleStateSource {
 }  // namespace
 
 long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& source,
-               const std::function<void(const EngineOutput&, double)>& on_tick) {
+               const std::function<void(const EngineOutput&, double)>& on_tick, bool time_ticks) {
   MpcCueing* mpc = engine.mpc();
   const bool preview = mpc && config.mpc.prediction == MpcPrediction::Preview;
   // The preview reaches at most one horizon past the plan's apply tick (request + delay,
@@ -335,9 +335,20 @@ long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& s
     mpc->set_preview([&ahead](long tick, HeadMotion& head) { return ahead.peek(tick, head); });
   }
   using clock = std::chrono::steady_clock;
+  // One subnormal-flush scope over the whole loop: the engine's own scope per tick, and the
+  // scorer's, then find the mode set and write nothing (detail/flush_subnormals.hpp). The
+  // engine's numbers are the same; the preview's conditioning of the recorded future, outside
+  // the engine, now flushes as the engine's conditioning does.
+  const detail::FlushSubnormals ftz;
   long tick = 0;
   for (const VehicleState* v = nullptr; ahead.at(tick + 1, v);) {
     ++tick;
+    if (!time_ticks) {
+      engine.step(*v);
+      engine.solve_cueing();
+      on_tick(engine.output(), 0.0);
+      continue;
+    }
     const auto t0 = clock::now();
     engine.step(*v);
     engine.solve_cueing();  // the MPC's solve, inline (its plan applies `delay` ticks later, as in the daemon)
