@@ -73,7 +73,7 @@ if(MOTIONCUE_BUILD_TESTS)
     tools/test_gnuplot.cpp
     tools/test_timeseries_hdf5.cpp
   )
-  target_link_libraries(motioncue_tests PRIVATE motioncue_test_support PkgConfig::LIBDEFLATE)
+  target_link_libraries(motioncue_tests PRIVATE motioncue_test_support PkgConfig::LIBDEFLATE hdf5::hdf5)
   motioncue_light_optimisation(motioncue_tests)
   catch_discover_tests(motioncue_tests ${_catch_spec})
 

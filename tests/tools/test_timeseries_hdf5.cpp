@@ -3,11 +3,16 @@
 // the very bytes it was given, whatever mix of random and compressible planes.
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
 #include <libdeflate.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <unistd.h>
+#include <filesystem>
+#include <limits>
+#include <string>
 #include <memory>
 #include <random>
 #include <vector>
@@ -196,4 +201,78 @@ TEST_CASE("timeseries.h5: the level-1 stream of stored and run-length planes dec
     CHECK(zlib_fast_planes(in.data(), 0, 8, buf.data(), buf.size()) == 0);
     CHECK(zlib_fast_planes(in.data(), n, 0, buf.data(), buf.size()) == 0);
   }
+}
+
+// The writer itself, read back through HDF5's own shuffle and deflate filters: any chunk size
+// (not a multiple of the 16-row shuffle or the 64-row stage, smaller than either) and any last,
+// partial chunk, every column to the bit against what was written; codes and flags as int64,
+// saturating as HDF5 converts them.
+TEST_CASE("timeseries.h5: the writer's chunks read back to the bit, whatever the chunk and run length", "[tools][hdf5]") {
+  const auto& table = timeseries_table();
+  const std::size_t width = table.size();
+  const auto dir = std::filesystem::temp_directory_path() / ("motioncue_h5_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto value = [&](std::size_t i, std::size_t k) {
+    if (table[k].kind == ColumnKind::Integer) {
+      if (i == 3) return std::numeric_limits<double>::infinity();  // beyond int64: saturates
+      if (i == 4) return -1e300;
+      return double((i / 37 + k) % 5);
+    }
+    if (k % 7 == 0) return 1.25;  // a constant column: runs in every plane
+    return std::sin(0.013 * double(i) * double(k + 1)) * std::pow(10.0, double(k % 5) - 2.0) + 1e-9 * double(i % 3);
+  };
+  for (std::size_t chunk : {std::size_t(7), std::size_t(100), std::size_t(8192)}) {
+    for (std::size_t rows : {std::size_t(1), std::size_t(250), std::size_t(8192 + 17)}) {
+      for (int level : {1, 6}) {
+        INFO("chunk " << chunk << ", rows " << rows << ", level " << level);
+        const auto file = dir / ("c" + std::to_string(chunk) + "_r" + std::to_string(rows) + "_l" + std::to_string(level) + ".h5");
+        Hdf5Options o;
+        o.chunk_rows = chunk;
+        o.deflate_level = level;
+        {
+          auto w = make_hdf5_timeseries_writer(file, o);
+          std::vector<double> row(width);
+          for (std::size_t i = 0; i < rows; ++i) {
+            for (std::size_t k = 0; k < width; ++k) row[k] = value(i, k);
+            w->write(row.data());
+          }
+          w->close();
+        }
+        const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        REQUIRE(f >= 0);
+        std::size_t bad_columns = 0;
+        for (std::size_t k = 0; k < width; ++k) {
+          const hid_t d = H5Dopen2(f, table[k].name.c_str(), H5P_DEFAULT);
+          REQUIRE(d >= 0);
+          const hid_t space = H5Dget_space(d);
+          hsize_t n = 0;
+          H5Sget_simple_extent_dims(space, &n, nullptr);
+          H5Sclose(space);
+          bool same = n == rows;
+          if (table[k].kind == ColumnKind::Integer) {
+            std::vector<std::int64_t> got(rows);
+            same = same && H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, got.data()) >= 0;
+            for (std::size_t i = 0; i < rows && same; ++i) {
+              const double v = value(i, k);
+              const std::int64_t want = v > 9e18 ? std::numeric_limits<std::int64_t>::max()
+                                                 : (v < -9e18 ? std::numeric_limits<std::int64_t>::min() : std::int64_t(v));
+              same = got[i] == want;
+            }
+          } else {
+            std::vector<double> got(rows);
+            same = same && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, got.data()) >= 0;
+            for (std::size_t i = 0; i < rows && same; ++i) {
+              const double v = value(i, k);
+              same = std::memcmp(&got[i], &v, 8) == 0;
+            }
+          }
+          H5Dclose(d);
+          if (!same) ++bad_columns;
+        }
+        H5Fclose(f);
+        CHECK(bad_columns == 0);
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -94,6 +95,15 @@ inline void planes_of_16(const unsigned char* in, unsigned char* out, std::size_
   for (std::size_t j = 0; j < 8; ++j)
     for (std::size_t i = 0; i < 16; ++i) out[j * stride + i] = in[8 * i + j];
 #endif
+}
+
+// A code or flag as the file's int64, saturating as HDF5's own conversion does (a cast of
+// NaN, ±inf or beyond ±2^63 would be undefined): NaN 0.
+inline std::int64_t to_int64(double v) {
+  if (std::isnan(v)) return 0;
+  if (v >= 9223372036854775807.0) return std::numeric_limits<std::int64_t>::max();
+  if (v <= -9223372036854775808.0) return std::numeric_limits<std::int64_t>::min();
+  return static_cast<std::int64_t>(v);
 }
 
 // Shannon entropy of a byte plane's values, bits per byte (8: as random as bytes get).
@@ -426,7 +436,7 @@ class Hdf5Writer final : public TimeseriesWriter {
     double* stage = stage_.data();
     for (std::size_t k = 0; k < width; ++k) stage[k * kStageRows + at] = row[k];
     for (std::size_t k : integer_columns_) {  // int64 in the file (codes and flags: whole numbers), as H5Dwrite converts them
-      const auto v = static_cast<std::int64_t>(row[k]);
+      const std::int64_t v = to_int64(row[k]);
       std::memcpy(&stage[k * kStageRows + at], &v, 8);
     }
     ++filled_;
@@ -522,7 +532,7 @@ class Hdf5Writer final : public TimeseriesWriter {
   bool compress_ = false;  // chunks compressed here (else no filters: level 0, or a big-endian host's HDF5 filters)
   std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor_;  // levels 2..9; none: zlib_fast_planes
   // Compressed: per column one chunk's eight byte planes (HDF5's shuffle order), the stage of
-  // up to eight rows (integer columns as int64 bits) and the coded chunk.
+  // up to kStageRows rows (integer columns as int64 bits) and the coded chunk.
   std::vector<std::vector<unsigned char>> planes_;
   std::vector<double> stage_;  // column by column, kStageRows rows each
   std::vector<std::size_t> integer_columns_;
