@@ -12,6 +12,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <memory>
 #include <random>
@@ -237,6 +238,7 @@ TEST_CASE("timeseries.h5: the writer's chunks read back to the bit, whatever the
             w->write(row.data());
           }
           w->close();
+          CHECK_THROWS_AS(w->write(row.data()), std::logic_error);  // never a row lost in silence
         }
         const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
         REQUIRE(f >= 0);

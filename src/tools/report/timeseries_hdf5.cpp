@@ -424,6 +424,7 @@ class Hdf5Writer final : public TimeseriesWriter {
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
   void write(const double* row) override {
+    if (file_id_ < 0) throw std::logic_error("writing a row to " + file_.string() + " after close()");
     if (!compress_) {
       for (std::size_t k = 0; k < buffer_.size(); ++k) buffer_[k][filled_] = row[k];
       if (++filled_ == chunk_) flush();
