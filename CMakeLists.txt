@@ -60,8 +60,9 @@ if(NOT TARGET hdf5::hdf5)
   target_compile_definitions(hdf5::hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 endif()
 set(MOTIONCUE_HDF5_LIBRARIES "${HDF5_C_LIBRARIES}")  # for the installed package's config
-# timeseries.h5's chunks are deflated with libdeflate (Debian's libdeflate-dev, pkg-config
-# only): the zlib stream HDF5's deflate filter writes, at twice zlib's speed (docs/replay.md).
+# timeseries.h5's chunks: libdeflate (Debian's libdeflate-dev, pkg-config only) for the
+# Adler-32 of every chunk and the deflate of levels 2-9, the zlib stream HDF5's deflate filter
+# reads, at twice zlib's speed; level 1 is the writer's own code (docs/engine.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate>=1.10)
 # The MPC's QP solvers, from PyPI (scripts/setup.sh): DAQP's C sources (compiled here into a
