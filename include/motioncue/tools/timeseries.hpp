@@ -73,8 +73,8 @@ struct Hdf5Options {
 std::unique_ptr<TimeseriesWriter> make_hdf5_timeseries_writer(const std::filesystem::path& file,
                                                               const Hdf5Options& options);
 
-/// How timeseries.h5 compresses a full chunk (its own, outside HDF5's filter pipeline; the
-/// result is what HDF5's shuffle + deflate filters read): the zlib stream of `planes` shuffled
+/// How timeseries.h5 compresses a chunk at levels 2..9 (its own, outside HDF5's filter pipeline;
+/// the result is what HDF5's shuffle + deflate filters read): the zlib stream of `planes` shuffled
 /// byte planes of n bytes each (`in`, plane j at j·n). Leading planes with a byte entropy of at
 /// least kStoredPlaneEntropy bits go in as stored deflate blocks, the rest is deflated with
 /// `compressor` (libdeflate). Returns the stream's size, 0 when `cap` is too small or n or
