@@ -12,8 +12,9 @@
 /// The caller's mode is restored when the scope ends (the exception flags raised inside stay
 /// raised, as without the scope). Two register accesses each way
 /// (x86-64: MXCSR's FTZ and DAZ bits; AArch64: FPCR.FZ); one read alone when the caller's
-/// mode flushes already (a replay's loop holds one scope over all its ticks: writing MXCSR
-/// four times a tick was 2 % of a plant-off tick); elsewhere a no-op.
+/// mode flushes already (a replay's loop holds one scope over all its ticks, so the engine's
+/// and the scorer's scopes inside write nothing: the scorer's alone cost about 1 % of a
+/// plant-off Python call); elsewhere a no-op.
 
 #include <cstdint>
 

@@ -343,16 +343,10 @@ long run_drive(Engine& engine, const EngineConfig& config, VehicleStateSource& s
   long tick = 0;
   for (const VehicleState* v = nullptr; ahead.at(tick + 1, v);) {
     ++tick;
-    if (!time_ticks) {
-      engine.step(*v);
-      engine.solve_cueing();
-      on_tick(engine.output(), 0.0);
-      continue;
-    }
-    const auto t0 = clock::now();
+    const auto t0 = time_ticks ? clock::now() : clock::time_point{};
     engine.step(*v);
     engine.solve_cueing();  // the MPC's solve, inline (its plan applies `delay` ticks later, as in the daemon)
-    on_tick(engine.output(), std::chrono::duration<double>(clock::now() - t0).count());
+    on_tick(engine.output(), time_ticks ? std::chrono::duration<double>(clock::now() - t0).count() : 0.0);
   }
   if (preview) mpc->set_preview({});
   return tick;
