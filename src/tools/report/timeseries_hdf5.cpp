@@ -119,57 +119,6 @@ double plane_entropy(const unsigned char* b, std::size_t n) {
   return e;
 }
 
-}  // namespace
-
-// The zlib stream (RFC 1950/1951) of a shuffled chunk of `planes` byte planes of n bytes each,
-// as HDF5's deflate filter reads it. The leading planes whose bytes are nearly random (the
-// mantissa's low bytes of a measured signal: entropy >= kStoredPlaneEntropy bits per byte,
-// which deflate would shrink by a few per cent at most of its cost) go in as stored blocks,
-// copied; the rest is deflated by libdeflate as the stream's final part. A raw deflate
-// stream is a sequence of blocks, and a stored block ends on a byte boundary, so the two
-// parts join into one valid stream. Returns its size, or 0 when `cap` is too small or there is
-// nothing to write. (The entropy estimate is biased low on short planes: below about 4 096
-// bytes a random plane measures under 7.9 bits and is deflated, which costs only time.)
-std::size_t zlib_with_stored_planes(libdeflate_compressor* c, const unsigned char* in, std::size_t n, int planes,
-                                    unsigned char* out, std::size_t cap) {
-  if (n == 0 || planes <= 0) return 0;
-  int stored = 0;
-  while (stored < planes && plane_entropy(in + std::size_t(stored) * n, n) >= kStoredPlaneEntropy) ++stored;
-  const std::size_t total = n * std::size_t(planes), raw = n * std::size_t(stored);
-  if (cap < 6) return 0;
-  std::size_t w = 0;
-  out[w++] = 0x78;  // CMF: deflate, 32 KiB window
-  out[w++] = 0x01;  // FLG: fastest, no dictionary ((0x78 · 256 + 0x01) % 31 == 0)
-  for (std::size_t at = 0; at < raw;) {
-    const std::size_t len = std::min<std::size_t>(65535, raw - at);
-    const bool last = at + len == raw && raw == total;
-    if (w + 5 + len > cap) return 0;
-    out[w++] = last ? 0x01 : 0x00;  // BFINAL, BTYPE = 00 (stored), padded to the byte
-    out[w++] = std::uint8_t(len & 0xff);
-    out[w++] = std::uint8_t(len >> 8);
-    out[w++] = std::uint8_t(~len & 0xff);
-    out[w++] = std::uint8_t((~len >> 8) & 0xff);
-    std::memcpy(out + w, in + at, len);
-    w += len;
-    at += len;
-  }
-  if (raw < total) {
-    if (w >= cap) return 0;
-    const std::size_t d = libdeflate_deflate_compress(c, in + raw, total - raw, out + w, cap - w);
-    if (d == 0) return 0;
-    w += d;
-  }
-  if (w + 4 > cap) return 0;
-  const std::uint32_t a = libdeflate_adler32(1, in, total);
-  out[w++] = std::uint8_t(a >> 24);
-  out[w++] = std::uint8_t(a >> 16);
-  out[w++] = std::uint8_t(a >> 8);
-  out[w++] = std::uint8_t(a);
-  return w;
-}
-
-namespace {
-
 // Deflate's bits go out least significant first; its Huffman codes most significant first,
 // so a code is written bit-reversed.
 constexpr std::uint32_t reversed(std::uint32_t code, unsigned len) {
@@ -257,6 +206,21 @@ void stored_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool last
   }
 }
 
+// The zlib stream's two header bytes, and its Adler-32 of the `bytes` uncompressed bytes
+// (RFC 1950; after the deflate data, byte-aligned).
+void zlib_header(BitWriter& w) {
+  w.out[w.pos++] = 0x78;  // CMF: deflate, 32 KiB window
+  w.out[w.pos++] = 0x01;  // FLG: fastest, no dictionary ((0x78 · 256 + 0x01) % 31 == 0)
+}
+void zlib_trailer(BitWriter& w, const unsigned char* in, std::size_t bytes) {
+  w.align();
+  const std::uint32_t adler = libdeflate_adler32(1, in, bytes);
+  w.out[w.pos++] = std::uint8_t(adler >> 24);
+  w.out[w.pos++] = std::uint8_t(adler >> 16);
+  w.out[w.pos++] = std::uint8_t(adler >> 8);
+  w.out[w.pos++] = std::uint8_t(adler);
+}
+
 // One plane of n bytes as a fixed-Huffman block of literals and runs (a run: the byte once,
 // then matches at distance 1).
 void run_length_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool last) {
@@ -299,6 +263,37 @@ void run_length_plane(BitWriter& w, const unsigned char* a, std::size_t n, bool 
 
 }  // namespace
 
+// The zlib stream (RFC 1950/1951) of a shuffled chunk of `planes` byte planes of n bytes each,
+// as HDF5's deflate filter reads it. The leading planes whose bytes are nearly random (the
+// mantissa's low bytes of a measured signal: entropy >= kStoredPlaneEntropy bits per byte,
+// which deflate would shrink by a few per cent at most of its cost) go in as stored blocks,
+// copied; the rest is deflated by libdeflate as the stream's final part. A raw deflate
+// stream is a sequence of blocks, and a stored block ends on a byte boundary, so the two
+// parts join into one valid stream. Returns its size, or 0 when `cap` is too small or there is
+// nothing to write. (The entropy estimate is biased low on short planes: below about 4 096
+// bytes a random plane measures under 7.9 bits and is deflated, which costs only time.)
+std::size_t zlib_with_stored_planes(libdeflate_compressor* c, const unsigned char* in, std::size_t n, int planes,
+                                    unsigned char* out, std::size_t cap) {
+  if (n == 0 || planes <= 0) return 0;
+  int stored = 0;
+  while (stored < planes && plane_entropy(in + std::size_t(stored) * n, n) >= kStoredPlaneEntropy) ++stored;
+  const std::size_t total = n * std::size_t(planes), raw = n * std::size_t(stored);
+  // The header, the stored planes with their block headers, then at least the checksum.
+  if (cap < 2 + raw + 5 * std::size_t(stored) * (n / 65535 + 1) + 4) return 0;
+  BitWriter w{out};
+  zlib_header(w);
+  for (int p = 0; p < stored; ++p) stored_plane(w, in + std::size_t(p) * n, n, p + 1 == planes);
+  if (raw < total) {
+    if (w.pos >= cap) return 0;
+    const std::size_t d = libdeflate_deflate_compress(c, in + raw, total - raw, out + w.pos, cap - w.pos);
+    if (d == 0) return 0;
+    w.pos += d;
+  }
+  if (w.pos + 4 > cap) return 0;
+  zlib_trailer(w, in, total);
+  return w.pos;
+}
+
 std::size_t zlib_fast_planes_bound(std::size_t n, int planes) {
   if (planes <= 0) return 0;
   // Per plane the larger of its two forms (9 bits a byte, or five header bytes per 65 535),
@@ -316,8 +311,7 @@ std::size_t zlib_fast_planes_bound(std::size_t n, int planes) {
 std::size_t zlib_fast_planes(const unsigned char* in, std::size_t n, int planes, unsigned char* out, std::size_t cap) {
   if (n == 0 || planes <= 0 || cap < zlib_fast_planes_bound(n, planes)) return 0;
   BitWriter w{out};
-  out[w.pos++] = 0x78;  // CMF: deflate, 32 KiB window
-  out[w.pos++] = 0x01;  // FLG: fastest, no dictionary ((0x78 · 256 + 0x01) % 31 == 0)
+  zlib_header(w);
   for (int p = 0; p < planes; ++p) {
     const unsigned char* a = in + std::size_t(p) * n;
     const bool last = p + 1 == planes;
@@ -331,12 +325,7 @@ std::size_t zlib_fast_planes(const unsigned char* in, std::size_t n, int planes,
     }
     stored_plane(w, a, n, last);
   }
-  w.align();
-  const std::uint32_t adler = libdeflate_adler32(1, in, n * std::size_t(planes));
-  out[w.pos++] = std::uint8_t(adler >> 24);
-  out[w.pos++] = std::uint8_t(adler >> 16);
-  out[w.pos++] = std::uint8_t(adler >> 8);
-  out[w.pos++] = std::uint8_t(adler);
+  zlib_trailer(w, in, n * std::size_t(planes));
   return w.pos;
 }
 
