@@ -101,6 +101,9 @@ struct MpcParams {
     return has_trend() && T > 0.0 ? T * -std::expm1(-k * step / T) : 0.0;
   }
 
+  /// The gain of each of the trend's two low-passes per MPC step, 1 − e^(−step/τ_f).
+  double trend_filter_gain() const noexcept { return -std::expm1(-step / trend_filter_time); }
+
   int horizon_steps() const noexcept {
     int n = 0;
     for (int b : blocks) n += b;

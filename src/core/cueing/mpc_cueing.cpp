@@ -45,7 +45,7 @@ MpcCueing::MpcCueing(const MpcParams& p, const WashoutParams& reference, const P
                                               "] (less than one MPC step: each plan is due before the next request)"});
   delay_ticks_ = delay_ticks;
   horizon_ = p.horizon_steps();
-  trend_a_ = -std::expm1(-p.step / p.trend_filter_time);
+  trend_a_ = p.trend_filter_gain();
   qp_ = std::make_unique<MpcQp>(p, reference, platform, guard, dt, delay_ticks);
   const std::size_t n = std::size_t(horizon_) * 6;
   current_.jerk.assign(n, 0.0);

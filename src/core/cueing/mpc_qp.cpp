@@ -559,7 +559,7 @@ MpcCueing::LinearLaw MpcQp::linear_law() const {
   law.Kv = -Hf.solve(Gv).topRows(kNu);
   law.Ku = -Hf.solve(Gu).topRows(kNu);
   law.Kr = -Hf.solve(Gr).topRows(kNu);
-  law.trend_a = has_trend ? -std::expm1(-Ts_ / p_.trend_filter_time) : 0.0;
+  law.trend_a = has_trend ? p_.trend_filter_gain() : 0.0;
   law.step = Ts_;
   law.dt = Ts_ / m_step_;
   law.step_ticks = m_step_;
