@@ -38,6 +38,19 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# One code generation of the engine in every binary, the fastest measured (GCC 12, one core,
+# the 600 s drive; docs/python.md "What a whole-drive call costs"):
+# - no semantic interposition: in position-independent code GCC may then inline and call the
+#   engine's own functions directly, as in an executable (Clang's default);
+# - no strict aliasing: the LCM users (the CLI, the daemon) must have it (src/CMakeLists.txt),
+#   and their copies of the header-only engine (the linker keeps one copy of each inline
+#   function per binary) came out smaller and faster than the libraries' own: Eigen's 6x6 LU
+#   22 %, the forward kinematics 14 % faster. With the libraries built the same way, the
+#   Python module's tick (which has only the libraries' copies) costs what the CLI's does.
+# Neither changes a result (the regression baseline is identical): x86-64 without -march has
+# no FMA to contract into, and nothing is reassociated without -ffast-math.
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>
+                    $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-strict-aliasing>)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 include(GNUInstallDirs)

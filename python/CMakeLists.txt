@@ -13,6 +13,13 @@ pybind11_add_module(motioncue_python MODULE NO_EXTRAS src/core_module.cpp)
 set_target_properties(motioncue_python PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 set_target_properties(motioncue_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${_pkg})
 target_link_libraries(motioncue_python PRIVATE motioncue::motioncue motioncue_warnings)
+# The engine's static libraries are linked into the module with their symbols made local:
+# otherwise every call between the engine's own functions (default visibility, so
+# interposable in a shared object) goes through the PLT, about 3 % of a plant-off tick that
+# the CLI, an executable, does not pay (docs/python.md "What a whole-drive call costs").
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT BUILD_SHARED_LIBS)
+  target_link_options(motioncue_python PRIVATE "LINKER:--exclude-libs,ALL")
+endif()
 target_compile_definitions(motioncue_python PRIVATE
   MOTIONCUE_PY_BUILD_CONFIG_DIR="${PROJECT_BINARY_DIR}/share/motioncue/config"
   MOTIONCUE_PY_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

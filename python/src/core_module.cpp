@@ -205,19 +205,19 @@ DriveResult run_drive_arrays(const EngineConfig& config, const Array& a_mps2, co
   {
     py::gil_scoped_release release;
     std::vector<double> row(width);
-    std::size_t i = 0, r = 0;
+    std::size_t until_row = 0, r = 0;  // ticks until the next kept row (no division per tick)
     const std::size_t step = std::size_t(decimate), stride = std::size_t(rows);
     // The loop is timed as a whole: a clock read before and after every tick would cost 4 %
     // of a plant-off tick (docs/python.md).
     const auto loop_start = std::chrono::steady_clock::now();
     report::run_drive(engine, config, src, [&](const EngineOutput& o, double took) {
       scorer.add(o, took);
-      if (timeseries && i % step == 0) {
+      if (timeseries && until_row-- == 0) {
         report::timeseries_row(o, row.data());
         for (std::size_t k = 0; k < width; ++k) out[k * stride + r] = row[k];
         ++r;
+        until_row = step - 1;
       }
-      ++i;
     }, /*time_ticks=*/false);
     scorer.add_engine_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
   }
