@@ -15,7 +15,7 @@ set_target_properties(motioncue_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTP
 target_link_libraries(motioncue_python PRIVATE motioncue::motioncue motioncue_warnings)
 # The engine's static libraries are linked into the module with their symbols made local:
 # otherwise every call between the engine's own functions (default visibility, so
-# interposable in a shared object) goes through the PLT, about 3 % of a plant-off tick that
+# interposable in a shared object) goes through the PLT, about 2 % of a plant-off tick that
 # the CLI, an executable, does not pay (docs/python.md "What a whole-drive call costs").
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT BUILD_SHARED_LIBS)
   target_link_options(motioncue_python PRIVATE "LINKER:--exclude-libs,ALL")
