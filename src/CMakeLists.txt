@@ -44,6 +44,12 @@ add_library(motioncue_core
 # a unity build on two cores).
 set_source_files_properties(core/cueing/mpc_qp.cpp core/engine/engine.cpp core/cueing/lti_filter.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The one exception to the tree's -fno-strict-aliasing (top-level CMakeLists.txt): the MPC's
+# re-linearisation, condensing and QP, Eigen's dynamic-size products, measured 9 % faster per
+# solve with strict aliasing (motioncue_bench "mpc cueing", alternating runs: 0.73 against
+# 0.80 ms median). The one function of the tick it compiles too, leg_state, comes out the same
+# (0x7ec bytes) with either flag, whichever copy the linker keeps.
+set_source_files_properties(core/cueing/mpc_qp.cpp PROPERTIES COMPILE_OPTIONS -fstrict-aliasing)
 add_library(motioncue::core ALIAS motioncue_core)
 motioncue_library_properties(motioncue_core core)
 target_include_directories(motioncue_core PUBLIC
