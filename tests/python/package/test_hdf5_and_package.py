@@ -155,3 +155,22 @@ def test_package_layout():
     pkg = pathlib.Path(motioncue.__file__).parent
     assert (pkg / "_core.pyi").exists() and (pkg / "py.typed").exists()
     assert "m/s^2" in motioncue.run_drive.__doc__ or "(N, 3)" in motioncue.run_drive.__doc__
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ELF symbol tables: Linux builds only")
+def test_the_native_module_exports_none_of_the_engines_symbols():
+    """The module links the engine's static libraries with their symbols local
+    (--exclude-libs,ALL; docs/python.md "What a whole-drive call costs"): a motioncue or Eigen
+    function exported from it would mean every call between the engine's own functions goes
+    through the PLT, about 2 % of a plant-off tick the CLI does not pay."""
+    import shutil
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("binutils' nm is not installed")
+    from motioncue import _core
+    out = subprocess.run([nm, "-D", "--defined-only", _core.__file__], check=True, capture_output=True,
+                         text=True).stdout
+    exported = [line.split()[-1] for line in out.splitlines() if line.strip()]
+    assert "PyInit__core" in exported
+    engine = [s for s in exported if s.startswith(("_ZN9motioncue", "_ZNK9motioncue", "_ZN5Eigen", "_ZNK5Eigen"))]
+    assert engine == [], f"{len(engine)} of the engine's symbols exported, e.g. {engine[:3]}"
