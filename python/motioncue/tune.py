@@ -13,7 +13,11 @@ or a hundred. Trial 0 is the base configuration (when it lies in the space).
 
 Objective: the mean over the drives of summary.json's perception error_index. Constraints:
 max over the drives of the peak stroke use <= --stroke-bound ('base': the base
-configuration's, measured first) and the total guard time <= --guard-max-s (0). Drives
+configuration's, measured first) and the total guard time <= --guard-max-s (0); with
+--no-worse-than CONFIG also, on every drive, the false-cue time (s, summed over the six
+axes) and the peak perceived angular-rate error (rad/s, the largest of w_x, w_y, w_z) no
+higher than CONFIG's on that drive (the MPC issue's guardrails against the aggressive
+tuning, config/motioncue_aggressive.toml). Drives
 default to the four shipped scenarios; --holdout drives (default mixed_drive.toml) are
 replayed with the base and the best tuning at the end, not tuned on.
 
@@ -103,6 +107,19 @@ def base_value(base: ov.BaseConfig, p: Param):
     return ov._lookup(base.doc_of(file), key, index, p.name, "", base.path_of(file))
 
 
+AXES = ("f_x", "f_y", "f_z", "w_x", "w_y", "w_z")
+
+
+def false_cue_s(row: dict) -> float:
+    """A run's false-cue time (s), summed over the six perception axes."""
+    return sum(row[f"perception.axes.{k}.false_cue_s"] for k in AXES)
+
+
+def peak_rate_error(row: dict) -> float:
+    """A run's peak perceived angular-rate error (rad/s), the largest of w_x, w_y, w_z."""
+    return max(row[f"perception.axes.{k}.peak_error_radps"] for k in AXES[3:])
+
+
 @dataclasses.dataclass
 class Scores:
     per_drive: list[dict]           # rows of the runs, in drive order
@@ -115,6 +132,14 @@ def scores_of(rows: Sequence[dict]) -> Scores:
     idx = [r[sw.ERROR_INDEX] for r in rows]
     return Scores(list(rows), sum(idx) / len(idx), max(r[sw.PEAK_STROKE_USE] for r in rows),
                   sum(r[sw.GUARD_S] for r in rows))
+
+
+def guardrail_excess(res: Scores, ref: Scores) -> tuple[float, float]:
+    """How far res exceeds ref on its worst drive: false-cue time (s) and peak perceived
+    angular-rate error (rad/s); <= 0 when no drive is worse."""
+    fc = max(false_cue_s(a) - false_cue_s(b) for a, b in zip(res.per_drive, ref.per_drive))
+    pk = max(peak_rate_error(a) - peak_rate_error(b) for a, b in zip(res.per_drive, ref.per_drive))
+    return fc, pk
 
 
 class Evaluator:
@@ -273,6 +298,14 @@ def tune(a, log: Callable[[str], None]) -> int:
         log(f"base {pathlib.Path(a.config).name}: mean error index {ref.mean_index:.4f}, peak stroke use "
             f"{ref.max_stroke_use:.4f}, guard {ref.guard_s:.3g} s; bound: peak stroke use <= {bound:.4f}, "
             f"guard <= {a.guard_max_s:g} s")
+        rails = None
+        if a.no_worse_than:
+            rails = ev.evaluate([ov.tuning(ov.BaseConfig.load(a.no_worse_than), [])], drives)[0]
+            if isinstance(rails, str):
+                raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {rails}")
+            log(f"guardrails of {pathlib.Path(a.no_worse_than).name}, per drive: false-cue time (s) "
+                + " ".join(f"{false_cue_s(r):.2f}" for r in rails.per_drive) + "; peak perceived angular-rate error "
+                "(deg/s) " + " ".join(f"{math.degrees(peak_rate_error(r)):.2f}" for r in rails.per_drive))
         study = make_study(a.seed, a.startup)
         in_box = {p.name: base_value(base, p) for p in params}
         if all(p.low <= v <= p.high for p, v in zip(params, in_box.values())):
@@ -302,15 +335,24 @@ def tune(a, log: Callable[[str], None]) -> int:
                     study.tell(tr, state=optuna.trial.TrialState.FAIL)
                 else:
                     c = [res.max_stroke_use - bound, res.guard_s - a.guard_max_s]
+                    if rails is not None:
+                        c += list(guardrail_excess(res, rails))
                     feasible = all(x <= 0 for x in c)
                     tr.set_constraint("peak_stroke_use_over_bound", c[0])
                     tr.set_constraint("guard_s_over_max", c[1])
+                    if rails is not None:
+                        tr.set_constraint("false_cue_s_over_guardrail", c[2])
+                        tr.set_constraint("peak_rate_error_radps_over_guardrail", c[3])
                     study.tell(tr, res.mean_index)
                     row.update({"mean_error_index": res.mean_index, "max_peak_stroke_use": res.max_stroke_use,
                                 "guard_active_s": res.guard_s, "feasible": feasible, "state": "complete", "why": ""})
+                    if rails is not None:
+                        row["false_cue_s_over_guardrail"], row["peak_rate_error_radps_over_guardrail"] = c[2], c[3]
                     for d, r in zip(drives, res.per_drive):
                         row[f"error_index.{d.stem}"] = r[sw.ERROR_INDEX]
                         row[f"peak_stroke_use.{d.stem}"] = r[sw.PEAK_STROKE_USE]
+                        row[f"false_cue_s.{d.stem}"] = false_cue_s(r)
+                        row[f"peak_rate_error_radps.{d.stem}"] = peak_rate_error(r)
                     if feasible and res.mean_index < best_val:
                         best_idx, best_val = len(trials), res.mean_index
                 trials.append(row)
@@ -341,7 +383,9 @@ def tune(a, log: Callable[[str], None]) -> int:
         summary = [f"trial {trials[best_idx]['trial']} of {len(trials)} (TPE, seed {a.seed}, batch {a.batch}); "
                    f"objective: mean error index over {len(drives)} drives, plant {a.plant or 'as configured'}",
                    f"constraints: peak stroke use <= {bound:.4f} ({'the base' if a.stroke_bound == 'base' else 'given'}), "
-                   f"guard time <= {a.guard_max_s:g} s",
+                   f"guard time <= {a.guard_max_s:g} s"
+                   + (f"; per drive false-cue time and peak perceived angular-rate error <= "
+                      f"{pathlib.Path(a.no_worse_than).name}'s" if rails is not None else ""),
                    f"search: {search_s:.0f} s for {len(trials)} evaluations ({ev.replays} replays in all) "
                    f"on {n_workers} worker(s)"]
         cue, eng = write_results(out, base, best_t, table, summary)
@@ -378,6 +422,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--stroke-bound", default="base", help="max peak stroke use: a number or 'base' (default)")
     p.add_argument("--guard-max-s", type=float, default=0.0, help="max total guard time (default 0)")
+    p.add_argument("--no-worse-than", metavar="CONFIG",
+                   help="engine TOML whose false-cue time and peak perceived angular-rate error no drive may "
+                        "exceed (e.g. config/motioncue_aggressive.toml)")
     p.add_argument("--out", required=True)
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
@@ -400,6 +447,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 float(a.stroke_bound)
             except ValueError:
                 raise ov.OverrideError(f"--stroke-bound {a.stroke_bound}: a number or 'base'") from None
+        if a.no_worse_than and not pathlib.Path(a.no_worse_than).is_file():
+            raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: no such file; give an engine TOML "
+                                   "(e.g. config/motioncue_aggressive.toml)")
         return tune(a, log)
     except ov.OverrideError as e:
         print(f"motioncue.tune: error: {e}", file=sys.stderr)

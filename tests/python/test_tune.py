@@ -48,3 +48,73 @@ def test_seeded_search_is_the_same_for_any_worker_count(motioncue, tmp_path):
                        capture_output=True, text=True)
     assert c.returncode == 0, c.stderr
     assert "best tuning" in r.stdout
+
+
+def summary_row(fc, pk):
+    """A flattened summary.json with the given false-cue times (s) and angular-rate peaks (rad/s) per axis."""
+    from motioncue import tune as tn
+    row = {}
+    for k, a in enumerate(tn.AXES):
+        row[f"perception.axes.{a}.false_cue_s"] = fc[k]
+        if a.startswith("w_"):
+            row[f"perception.axes.{a}.peak_error_radps"] = pk[k - 3]
+    return row
+
+
+def test_guardrails_compare_each_drive_with_the_reference():
+    from motioncue import tune as tn
+    ref = tn.Scores([summary_row([1, 0, 0, 0, 1, 0], [0.1, 0.2, 0.1]),       # drive 1: 2 s, 0.2 rad/s
+                     summary_row([0, 0, 0, 0, 0.5, 0], [0.05, 0.05, 0.3])],  # drive 2: 0.5 s, 0.3 rad/s
+                    1.0, 0.5, 0.0)
+    same = tn.Scores(ref.per_drive, 1.0, 0.5, 0.0)
+    assert tn.guardrail_excess(same, ref) == (0.0, 0.0)
+    # Better on drive 1, worse on drive 2 by 0.25 s and 0.05 rad/s: the worst drive counts,
+    # not the sum (drive 1's 1.5 s of slack does not buy drive 2's excess).
+    mixed = tn.Scores([summary_row([0.5, 0, 0, 0, 0, 0], [0.1, 0.1, 0.1]),
+                       summary_row([0, 0.25, 0, 0, 0.5, 0], [0.05, 0.35, 0.1])], 1.0, 0.5, 0.0)
+    fc, pk = tn.guardrail_excess(mixed, ref)
+    assert abs(fc - 0.25) < 1e-12 and abs(pk - 0.05) < 1e-12
+    # Better everywhere: negative, the smallest slack.
+    better = tn.Scores([summary_row([0.5, 0, 0, 0, 0, 0], [0.1, 0.1, 0.1]),
+                        summary_row([0, 0, 0, 0, 0.25, 0], [0.05, 0.2, 0.1])], 1.0, 0.5, 0.0)
+    fc, pk = tn.guardrail_excess(better, ref)
+    assert abs(fc + 0.25) < 1e-12 and abs(pk + 0.1) < 1e-12
+
+
+def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
+    # The reference is the base itself: trial 0 meets it exactly and is feasible; every trial is
+    # feasible exactly when no drive has more false-cue time or a higher angular-rate peak than
+    # trial 0's (and its stroke and guard bounds hold), recomputed here from its columns.
+    args = [sys.executable, "-m", "motioncue.tune", "--motioncue", motioncue, "--config", AGGRESSIVE,
+            "--space", "", "--param", "cueing:translational.x.gain=0.2:0.6",
+            "--param", "cueing:tilt.x.rate_limit_degps=3:12", "--plant", "off", "--stroke-bound", "1",
+            "--no-worse-than", AGGRESSIVE, "--trials", "6", "--batch", "3", "--startup", "3", "--seed", "7",
+            "--no-holdout", "--workers", "1", "--out", str(tmp_path / "t")]
+    for d in DRIVES:
+        args += ["--scenario", d]
+    r = subprocess.run(args, capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode in (0, 1), r.stderr  # 1: no feasible tuning but the base (cannot happen: it is trial 0)
+    assert "guardrails of motioncue_aggressive.toml" in r.stderr
+    with open(tmp_path / "t" / "trials.csv", newline="") as f:
+        trials = list(csv.DictReader(f))
+    assert len(trials) == 6
+    stems = ["short_brake", "short_turn"]
+    base = trials[0]
+    assert float(base["false_cue_s_over_guardrail"]) == 0.0 and float(base["peak_rate_error_radps_over_guardrail"]) == 0.0
+    assert base["feasible"] == "true"
+    for t in trials:
+        fc = max(float(t[f"false_cue_s.{s}"]) - float(base[f"false_cue_s.{s}"]) for s in stems)
+        pk = max(float(t[f"peak_rate_error_radps.{s}"]) - float(base[f"peak_rate_error_radps.{s}"]) for s in stems)
+        assert abs(fc - float(t["false_cue_s_over_guardrail"])) < 1e-12
+        assert abs(pk - float(t["peak_rate_error_radps_over_guardrail"])) < 1e-12
+        ok = fc <= 0 and pk <= 0 and float(t["max_peak_stroke_use"]) <= 1 and float(t["guard_active_s"]) <= 0
+        assert (t["feasible"] == "true") == ok
+    assert r.returncode == 0 and "per drive false-cue time and peak perceived angular-rate error" in r.stdout
+
+
+def test_no_worse_than_a_missing_file_is_refused_before_anything_runs(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "motioncue.tune", "--no-worse-than", str(tmp_path / "nope.toml"),
+                        "--out", str(tmp_path / "t")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2
+    assert "--no-worse-than" in r.stderr and "nope.toml" in r.stderr and "no such file" in r.stderr
+    assert not (tmp_path / "t").exists()
