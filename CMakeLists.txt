@@ -49,7 +49,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 #   Python module's tick (which has only the libraries' copies) costs what the CLI's does.
 # Neither changes a result (the regression baseline is identical): x86-64 without -march has
 # no FMA to contract into, and nothing is reassociated without -ffast-math. One exception,
-# measured the other way: the MPC's QP file (src/CMakeLists.txt).
+# measured the other way: the MPC's QP file (src/CMakeLists.txt says what it costs).
 add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>
                     $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-strict-aliasing>)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -47,9 +47,14 @@ set_source_files_properties(core/cueing/mpc_qp.cpp core/engine/engine.cpp core/c
 # The one exception to the tree's -fno-strict-aliasing (top-level CMakeLists.txt): the MPC's
 # re-linearisation, condensing and QP, Eigen's dynamic-size products, measured 9 % faster per
 # solve with strict aliasing (motioncue_bench "mpc cueing", alternating runs: 0.73 against
-# 0.80 ms median). The one function of the tick it compiles too, leg_state, comes out the same
-# (0x7ec bytes) with either flag, whichever copy the linker keeps.
-set_source_files_properties(core/cueing/mpc_qp.cpp PROPERTIES COMPILE_OPTIONS -fstrict-aliasing)
+# 0.80 ms median). The price: the inline functions it shares with the tick (37 of them, among
+# them leg_state and rotation_from_rpy) exist in two compilations, the same arithmetic
+# scheduled differently, and which one a binary keeps depends on the link order (a review
+# found the CLI, the daemon and the Python module keeping mpc_qp.cpp's leg_state, the
+# benchmark program engine.cpp's). No result depends on it; a speed comparison between
+# binaries may, by a little.
+set_source_files_properties(core/cueing/mpc_qp.cpp PROPERTIES COMPILE_OPTIONS
+                            $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fstrict-aliasing>)
 add_library(motioncue::core ALIAS motioncue_core)
 motioncue_library_properties(motioncue_core core)
 target_include_directories(motioncue_core PUBLIC

@@ -110,14 +110,26 @@ def base_value(base: ov.BaseConfig, p: Param):
 AXES = ("f_x", "f_y", "f_z", "w_x", "w_y", "w_z")
 
 
+class FigureError(ValueError):
+    """A run's summary lacks a figure the guardrails need, or holds a non-finite one."""
+
+
+def _figure(row: dict, key: str) -> float:
+    v = row.get(key)
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+        raise FigureError(f"{pathlib.Path(str(row.get('drive', '?'))).name}: summary.json's {key} is "
+                          f"{'missing' if key not in row else repr(v)}; a finite number is needed")
+    return float(v)
+
+
 def false_cue_s(row: dict) -> float:
     """A run's false-cue time (s), summed over the six perception axes."""
-    return sum(row[f"perception.axes.{k}.false_cue_s"] for k in AXES)
+    return sum(_figure(row, f"perception.axes.{k}.false_cue_s") for k in AXES)
 
 
 def peak_rate_error(row: dict) -> float:
     """A run's peak perceived angular-rate error (rad/s), the largest of w_x, w_y, w_z."""
-    return max(row[f"perception.axes.{k}.peak_error_radps"] for k in AXES[3:])
+    return max(_figure(row, f"perception.axes.{k}.peak_error_radps") for k in AXES[3:])
 
 
 @dataclasses.dataclass
@@ -137,8 +149,8 @@ def scores_of(rows: Sequence[dict]) -> Scores:
 def guardrail_excess(res: Scores, ref: Scores) -> tuple[float, float]:
     """How far res exceeds ref on its worst drive: false-cue time (s) and peak perceived
     angular-rate error (rad/s); <= 0 when no drive is worse."""
-    fc = max(false_cue_s(a) - false_cue_s(b) for a, b in zip(res.per_drive, ref.per_drive))
-    pk = max(peak_rate_error(a) - peak_rate_error(b) for a, b in zip(res.per_drive, ref.per_drive))
+    fc = max(false_cue_s(a) - false_cue_s(b) for a, b in zip(res.per_drive, ref.per_drive, strict=True))
+    pk = max(peak_rate_error(a) - peak_rate_error(b) for a, b in zip(res.per_drive, ref.per_drive, strict=True))
     return fc, pk
 
 
@@ -283,6 +295,13 @@ def tune(a, log: Callable[[str], None]) -> int:
     corners = [tuning_of(base, params, {p.name: (int(p.low) if p.integer else p.low) for p in params}),
                tuning_of(base, params, {p.name: (int(p.high) if p.integer else p.high) for p in params})]
     sw.validate(corners, o.motioncue)
+    rails_t = None
+    if a.no_worse_than is not None:  # the guardrails' configuration, loaded and checked before anything runs
+        try:
+            rails_t = ov.tuning(ov.BaseConfig.load(a.no_worse_than), [])
+            sw.validate([rails_t], o.motioncue)
+        except ov.OverrideError as e:
+            raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {e}") from None
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     journal = sw.Journal(out / "runs.jsonl")
@@ -299,13 +318,16 @@ def tune(a, log: Callable[[str], None]) -> int:
             f"{ref.max_stroke_use:.4f}, guard {ref.guard_s:.3g} s; bound: peak stroke use <= {bound:.4f}, "
             f"guard <= {a.guard_max_s:g} s")
         rails = None
-        if a.no_worse_than:
-            rails = ev.evaluate([ov.tuning(ov.BaseConfig.load(a.no_worse_than), [])], drives)[0]
+        if rails_t is not None:
+            rails = ev.evaluate([rails_t], drives)[0]
             if isinstance(rails, str):
                 raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {rails}")
-            log(f"guardrails of {pathlib.Path(a.no_worse_than).name}, per drive: false-cue time (s) "
-                + " ".join(f"{false_cue_s(r):.2f}" for r in rails.per_drive) + "; peak perceived angular-rate error "
-                "(deg/s) " + " ".join(f"{math.degrees(peak_rate_error(r)):.2f}" for r in rails.per_drive))
+            try:
+                log(f"guardrails of {pathlib.Path(a.no_worse_than).name}, per drive: "
+                    + ", ".join(f"{d.stem} {false_cue_s(r):.2f} s of false cues, peak perceived angular-rate error "
+                                f"{math.degrees(peak_rate_error(r)):.2f} deg/s" for d, r in zip(drives, rails.per_drive)))
+            except FigureError as e:
+                raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {e}") from None
         study = make_study(a.seed, a.startup)
         in_box = {p.name: base_value(base, p) for p in params}
         if all(p.low <= v <= p.high for p, v in zip(params, in_box.values())):
@@ -329,14 +351,20 @@ def tune(a, log: Callable[[str], None]) -> int:
             for tr, v, res in zip(batch, values, results):  # told in trial order: reproducible
                 row: dict[str, Any] = {"trial": tr.number}
                 row.update(v)
+                if not isinstance(res, str):
+                    try:  # the guardrails' figures, checked before the trial is told
+                        figures = [(false_cue_s(r), peak_rate_error(r)) for r in res.per_drive]
+                        excess = guardrail_excess(res, rails) if rails is not None else None
+                    except FigureError as e:
+                        res = f"no guardrail figures: {e}"
                 if isinstance(res, str):
                     row.update({"mean_error_index": None, "max_peak_stroke_use": None, "guard_active_s": None,
                                 "feasible": False, "state": "failed", "why": res})
                     study.tell(tr, state=optuna.trial.TrialState.FAIL)
                 else:
                     c = [res.max_stroke_use - bound, res.guard_s - a.guard_max_s]
-                    if rails is not None:
-                        c += list(guardrail_excess(res, rails))
+                    if excess is not None:
+                        c += list(excess)
                     feasible = all(x <= 0 for x in c)
                     tr.set_constraint("peak_stroke_use_over_bound", c[0])
                     tr.set_constraint("guard_s_over_max", c[1])
@@ -348,11 +376,11 @@ def tune(a, log: Callable[[str], None]) -> int:
                                 "guard_active_s": res.guard_s, "feasible": feasible, "state": "complete", "why": ""})
                     if rails is not None:
                         row["false_cue_s_over_guardrail"], row["peak_rate_error_radps_over_guardrail"] = c[2], c[3]
-                    for d, r in zip(drives, res.per_drive):
+                    for d, r, (fc_s, pk_r) in zip(drives, res.per_drive, figures, strict=True):
                         row[f"error_index.{d.stem}"] = r[sw.ERROR_INDEX]
                         row[f"peak_stroke_use.{d.stem}"] = r[sw.PEAK_STROKE_USE]
-                        row[f"false_cue_s.{d.stem}"] = false_cue_s(r)
-                        row[f"peak_rate_error_radps.{d.stem}"] = peak_rate_error(r)
+                        row[f"false_cue_s.{d.stem}"] = fc_s
+                        row[f"peak_rate_error_radps.{d.stem}"] = pk_r
                     if feasible and res.mean_index < best_val:
                         best_idx, best_val = len(trials), res.mean_index
                 trials.append(row)
@@ -424,7 +452,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--guard-max-s", type=float, default=0.0, help="max total guard time (default 0)")
     p.add_argument("--no-worse-than", metavar="CONFIG",
                    help="engine TOML whose false-cue time and peak perceived angular-rate error no drive may "
-                        "exceed (e.g. config/motioncue_aggressive.toml)")
+                        "exceed (e.g. config/motioncue_aggressive.toml); replayed with its own engine file, "
+                        "--plant applied")
     p.add_argument("--out", required=True)
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
@@ -447,8 +476,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 float(a.stroke_bound)
             except ValueError:
                 raise ov.OverrideError(f"--stroke-bound {a.stroke_bound}: a number or 'base'") from None
-        if a.no_worse_than and not pathlib.Path(a.no_worse_than).is_file():
-            raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: no such file; give an engine TOML "
+        if a.no_worse_than is not None and not pathlib.Path(a.no_worse_than).is_file():
+            what = "a folder" if pathlib.Path(a.no_worse_than).is_dir() else "no such file"
+            raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {what}; give an engine TOML "
                                    "(e.g. config/motioncue_aggressive.toml)")
         return tune(a, log)
     except ov.OverrideError as e:

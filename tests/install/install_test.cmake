@@ -38,7 +38,7 @@ if(WITH_DAEMON)
   run("consumer_daemon (motioncue::daemon)" "${WORK_DIR}/build/consumer_daemon" "${cfg}/motioncue.toml")
 endif()
 
-# 2. pkg-config only.
+# 2. pkg-config only (the LCM types at -O2, as consumer_lcmtypes: the flag matters only when optimised).
 set(ENV{PKG_CONFIG_PATH} "${prefix}/lib/pkgconfig")
 pkg_config_args(motioncue pc_args "-lmotioncue_core")
 run("pkg-config build (motioncue)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/main.cpp" -o "${WORK_DIR}/pc_consumer" ${pc_args})
@@ -47,7 +47,7 @@ if(WITH_DAEMON)
   pkg_config_args(motioncue-daemon pcd_args "-fno-strict-aliasing")
   run("pkg-config build (motioncue-daemon)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/daemon.cpp" -o "${WORK_DIR}/pc_daemon" ${pcd_args})
   run("pkg-config daemon consumer" "${WORK_DIR}/pc_daemon" "${cfg}/motioncue.toml")
-  run("pkg-config build (lcm types)" ${CXX} -O0 "${SOURCE_DIR}/tests/install/consumer/lcmtypes.cpp" -o "${WORK_DIR}/pc_lcmtypes" ${pcd_args})
+  run("pkg-config build (lcm types)" ${CXX} -O2 "${SOURCE_DIR}/tests/install/consumer/lcmtypes.cpp" -o "${WORK_DIR}/pc_lcmtypes" ${pcd_args})
   run("pkg-config lcm types consumer" "${WORK_DIR}/pc_lcmtypes")
 endif()
 

@@ -5,6 +5,8 @@ import subprocess
 import sys
 import tomllib
 
+import pytest
+
 from conftest import AGGRESSIVE, DRIVES, ROOT
 
 
@@ -112,9 +114,33 @@ def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
     assert r.returncode == 0 and "per drive false-cue time and peak perceived angular-rate error" in r.stdout
 
 
-def test_no_worse_than_a_missing_file_is_refused_before_anything_runs(tmp_path):
+def test_no_worse_than_a_missing_or_broken_file_is_refused_before_anything_runs(motioncue, tmp_path):
     r = subprocess.run([sys.executable, "-m", "motioncue.tune", "--no-worse-than", str(tmp_path / "nope.toml"),
                         "--out", str(tmp_path / "t")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2
     assert "--no-worse-than" in r.stderr and "nope.toml" in r.stderr and "no such file" in r.stderr
     assert not (tmp_path / "t").exists()
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[files\nplatform = 1\n")
+    r = subprocess.run([sys.executable, "-m", "motioncue.tune", "--motioncue", motioncue, "--config", AGGRESSIVE,
+                        "--space", "", "--param", "cueing:translational.x.gain=0.2:0.6", "--no-worse-than", str(bad),
+                        "--scenario", DRIVES[0], "--no-holdout", "--trials", "1", "--out", str(tmp_path / "t")],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2, r.stderr
+    assert "--no-worse-than" in r.stderr and "bad.toml" in r.stderr
+    assert not (tmp_path / "t").exists()  # refused before the output folder and the cluster
+
+
+def test_a_summary_without_a_guardrail_figure_is_a_clear_error():
+    from motioncue import tune as tn
+    row = summary_row([0, 0, 0, 0, 0, 0], [0.1, 0.1, 0.1])
+    row["drive"] = "/x/short_turn.toml"
+    del row["perception.axes.w_y.peak_error_radps"]
+    with pytest.raises(tn.FigureError, match="short_turn.toml.*w_y.peak_error_radps is missing"):
+        tn.peak_rate_error(row)
+    row["perception.axes.w_y.peak_error_radps"] = None  # a non-finite figure: summary.json writes null
+    with pytest.raises(tn.FigureError, match="is None"):
+        tn.peak_rate_error(row)
+    row["perception.axes.w_y.peak_error_radps"] = float("nan")
+    with pytest.raises(tn.FigureError, match="nan"):
+        tn.peak_rate_error(row)

@@ -20,6 +20,11 @@ target_link_libraries(consumer_tools PRIVATE motioncue::tools)
 if(WITH_DAEMON)
   add_executable(consumer_lcmtypes lcmtypes.cpp)        # the generated messages alone
   target_link_libraries(consumer_lcmtypes PRIVATE motioncue::lcmtypes)
+  # Optimised, unlike the others: at -O0 GCC does no strict-aliasing optimisation, so only at
+  # -O2 does this program prove that the installed target's -fno-strict-aliasing reaches it
+  # (LCM's coretypes read double arrays through uint64_t pointers; docs/lcm.md). The
+  # target's INTERFACE flag comes after this one on the command line.
+  target_compile_options(consumer_lcmtypes PRIVATE -O2)
   add_executable(consumer_daemon daemon.cpp)            # the daemon's runtime
   target_link_libraries(consumer_daemon PRIVATE motioncue::daemon)
 endif()
