@@ -208,18 +208,39 @@ def tuning_of(base: ov.BaseConfig, params: Sequence[Param], values: dict[str, An
 
 
 def score_table(drives: Sequence[sw.Drive], holdout: Sequence[sw.Drive], base: Scores, best: Scores,
-                base_hold: Scores | None, best_hold: Scores | None, base_name: str) -> list[str]:
-    lines = [f"| drive | error index: {base_name} | tuned | peak stroke use: {base_name} | tuned | guard s: tuned |",
-             "|---|---|---|---|---|---|"]
-    for d, a, b in zip(drives, base.per_drive, best.per_drive):
+                base_hold: Scores | None, best_hold: Scores | None, base_name: str,
+                rails: Scores | None = None, rails_name: str = "") -> list[str]:
+    """The base against the best, per drive; with the guardrails' configuration (--no-worse-than)
+    also its false-cue time and peak perceived angular-rate error against the best's."""
+    head = f"| drive | error index: {base_name} | tuned | peak stroke use: {base_name} | tuned | guard s: tuned |"
+    rule = "|---|---|---|---|---|---|"
+    if rails is not None:
+        head += (f" false cues s: {rails_name} | tuned | peak perceived angular-rate error deg/s: {rails_name} |"
+                 " tuned |")
+        rule += "---|---|---|---|"
+
+    def guard_cells(r: dict | None, b: dict | None) -> str:
+        if rails is None:
+            return ""
+        if r is None:
+            return " | | | |"
+        return (f" {false_cue_s(r):.2f} | {false_cue_s(b):.2f} | {math.degrees(peak_rate_error(r)):.2f} | "
+                f"{math.degrees(peak_rate_error(b)):.2f} |")
+
+    lines = [head, rule]
+    rails_rows = rails.per_drive if rails is not None else [None] * len(drives)
+    for d, a, b, r in zip(drives, base.per_drive, best.per_drive, rails_rows, strict=True):
         lines.append(f"| {d.stem} | {a[sw.ERROR_INDEX]:.3f} | {b[sw.ERROR_INDEX]:.3f} | "
-                     f"{a[sw.PEAK_STROKE_USE]:.3f} | {b[sw.PEAK_STROKE_USE]:.3f} | {b[sw.GUARD_S]:.3g} |")
+                     f"{a[sw.PEAK_STROKE_USE]:.3f} | {b[sw.PEAK_STROKE_USE]:.3f} | {b[sw.GUARD_S]:.3g} |"
+                     + guard_cells(r, b))
     lines.append(f"| **mean of the {len(drives)} tuned on** | {base.mean_index:.3f} | {best.mean_index:.3f} | "
-                 f"{base.max_stroke_use:.3f} | {best.max_stroke_use:.3f} | {best.guard_s:.3g} |")
+                 f"{base.max_stroke_use:.3f} | {best.max_stroke_use:.3f} | {best.guard_s:.3g} |"
+                 + guard_cells(None, None))
     if base_hold and best_hold:
         for d, a, b in zip(holdout, base_hold.per_drive, best_hold.per_drive):
             lines.append(f"| {d.stem} (not tuned on) | {a[sw.ERROR_INDEX]:.3f} | {b[sw.ERROR_INDEX]:.3f} | "
-                         f"{a[sw.PEAK_STROKE_USE]:.3f} | {b[sw.PEAK_STROKE_USE]:.3f} | {b[sw.GUARD_S]:.3g} |")
+                         f"{a[sw.PEAK_STROKE_USE]:.3f} | {b[sw.PEAK_STROKE_USE]:.3f} | {b[sw.GUARD_S]:.3g} |"
+                         + guard_cells(None, None))
     return lines
 
 
@@ -407,7 +428,8 @@ def tune(a, log: Callable[[str], None]) -> int:
         total_s = time.perf_counter() - t_start
         n_workers = len(client.scheduler_info()["workers"])
         base_name = pathlib.Path(a.config).stem.replace("motioncue_", "")
-        table = score_table(drives, holdout, ref, best, base_hold, best_hold, base_name)
+        table = score_table(drives, holdout, ref, best, base_hold, best_hold, base_name, rails,
+                            pathlib.Path(a.no_worse_than).stem.replace("motioncue_", "") if rails is not None else "")
         summary = [f"trial {trials[best_idx]['trial']} of {len(trials)} (TPE, seed {a.seed}, batch {a.batch}); "
                    f"objective: mean error index over {len(drives)} drives, plant {a.plant or 'as configured'}",
                    f"constraints: peak stroke use <= {bound:.4f} ({'the base' if a.stroke_bound == 'base' else 'given'}), "

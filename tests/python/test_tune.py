@@ -1,6 +1,7 @@
 """motioncue.tune: a seeded search is the same on one worker and on two, with either runner; the best tuning is
 written as a cueing file that loads, with its score table in a comment."""
 import csv
+import math
 import subprocess
 import sys
 import tomllib
@@ -112,6 +113,14 @@ def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
         ok = fc <= 0 and pk <= 0 and float(t["max_peak_stroke_use"]) <= 1 and float(t["guard_active_s"]) <= 0
         assert (t["feasible"] == "true") == ok
     assert r.returncode == 0 and "per drive false-cue time and peak perceived angular-rate error" in r.stdout
+    # The score table shows the guardrails against the best trial's figures, per drive.
+    best = min((t for t in trials if t["feasible"] == "true"), key=lambda t: float(t["mean_error_index"]))
+    line = next(x for x in r.stdout.splitlines() if x.startswith("| short_turn |"))
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert len(cells) == 10
+    assert cells[6] == f"{float(base['false_cue_s.short_turn']):.2f}"
+    assert cells[7] == f"{float(best['false_cue_s.short_turn']):.2f}"
+    assert cells[9] == f"{math.degrees(float(best['peak_rate_error_radps.short_turn'])):.2f}"
 
 
 def test_no_worse_than_a_missing_or_broken_file_is_refused_before_anything_runs(motioncue, tmp_path):
