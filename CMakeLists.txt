@@ -44,8 +44,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 #   engine's own functions directly, as in an executable (Clang's default);
 # - no strict aliasing: the LCM users (the CLI, the daemon) must have it (src/CMakeLists.txt),
 #   and their copies of the header-only engine (the linker keeps one copy of each inline
-#   function per binary) came out smaller and faster than the libraries' own: Eigen's 6x6 LU
-#   22 %, the forward kinematics 14 % faster. With the libraries built the same way, the
+#   function per binary) came out smaller and faster than the libraries' own (a profile of
+#   the same drive counted 26 % more samples in the libraries' 6x6 LU, 14 % more in their
+#   forward kinematics, 11 % more in their inverse dynamics). With the libraries built alike, the
 #   Python module's tick (which has only the libraries' copies) costs what the CLI's does.
 # Neither changes a result (the regression baseline is identical): x86-64 without -march has
 # no FMA to contract into, and nothing is reassociated without -ffast-math. One exception,
