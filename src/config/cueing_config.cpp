@@ -140,12 +140,14 @@ MpcParams read_mpc(const TomlFile& f, WashoutParams& reference, bool* gravity_gi
   {
     auto s = f.section("mpc.limits", {"stroke_margin_m", "leg_velocity_max_mps", "leg_acceleration_max_mps2",
                                       "approach_rate_per_s", "stroke_use_max", "roll_rate_max_degps",
-                                      "pitch_rate_max_degps", "perceived_rate_error_max_degps"});
+                                      "pitch_rate_max_degps", "perceived_rate_error_max_degps", "lateral_stroke_use_max"});
     p.stroke_margin = s.number("stroke_margin_m", Range::non_negative());
     p.leg_velocity_max = s.number("leg_velocity_max_mps", Range::positive());
     p.leg_acceleration_max = s.number("leg_acceleration_max_mps2", Range::positive());
     p.approach_rate = s.as("approach_rate").number("approach_rate_per_s", Range::positive());
     p.stroke_use_max = s.number("stroke_use_max", Range::positive());
+    p.lateral_stroke_use_max =
+        s.optional_number("lateral_stroke_use_max", Range::non_negative()).value_or(p.lateral_stroke_use_max);
     p.roll_rate_max = s.as("roll_rate_max").number("roll_rate_max_degps", Range::positive()) * kDeg;
     p.pitch_rate_max = s.as("pitch_rate_max").number("pitch_rate_max_degps", Range::positive()) * kDeg;
     if (s.has("perceived_rate_error_max_degps"))

@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "motioncue/cueing/mpc_cueing.hpp"
+#include "motioncue/kinematics/inverse_kinematics.hpp"
+#include "motioncue/kinematics/rotation.hpp"
 #include "motioncue/perception/perception_error.hpp"
 #include "motioncue/tools/omct.hpp"
 #include "support/config_error_support.hpp"
@@ -78,6 +80,13 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   e = bad("stroke_use_max = 0.72", "stroke_use_max = 1.5");
   CHECK(e.key() == "[mpc.limits] stroke_use_max");
   CHECK(e.line() > 0);
+  // The lateral stroke budget: optional (0, off, when absent), else in [0.02, stroke_use_max].
+  CHECK(c.mpc.lateral_stroke_use_max == 0.0);
+  e = bad("stroke_use_max = 0.72", "stroke_use_max = 0.72\nlateral_stroke_use_max = 0.9");
+  CHECK(e.key() == "[mpc.limits] lateral_stroke_use_max");
+  CHECK_THAT(e.what(), Catch::Contains("is 0.9; must be 0 (no budget) or in [0.02, stroke_use_max = 0.72]"));
+  e = bad("stroke_use_max = 0.72", "stroke_use_max = 0.72\nlateral_stroke_use_max = -0.1");
+  CHECK(e.key() == "[mpc.limits] lateral_stroke_use_max");
   e = bad("perception = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]", "perception = [1.0, 1.0]");
   CHECK(e.key() == "[mpc.weights] perception");
   e = bad("prediction = \"decay\"", "prediction = \"psychic\"");
@@ -238,6 +247,103 @@ TEST_CASE("mpc: a step that would overrun the stroke is met by the plan itself, 
   CHECK(worst_use <= c.mpc.stroke_use_max + 0.01);  // the constraints sit at the block ends
   CHECK(worst_use > 0.5);                          // and the plan does use the stroke
   CHECK(e.mpc()->stats().failed == 0);
+}
+
+namespace {
+
+// A lane change and a surge at once: 5 m/s² sideways, one way for 2 s and back for 2 s, with
+// 3 m/s² forward throughout (1 to 7 s). Per tick, from the plan's head pose (before the
+// guard): the stroke use of sway and roll alone — the legs of a pose with only the head's y
+// and roll, through the full inverse kinematics (not the plan's linearisation) — and of the
+// whole pose; and every command.
+struct LateralRun {
+  double lateral_use = 0.0, lateral_pose_use = 0.0, total_use = 0.0;
+  long guard = 0, unplanned = 0, violations = 0, failed = 0;
+  std::vector<double> lengths;
+};
+LateralRun lateral_run(double budget, double a_y) {
+  EngineConfig c = mpc_config();
+  c.mpc.lateral_stroke_use_max = budget;
+  Engine e(c);
+  CommandCheck chk = check_for(e);
+  const LegVector& L0 = e.platform().neutral_lengths();
+  const auto& lim = c.platform.limits;
+  const Vector3 h = c.washout.p_PoH_P;
+  const auto use = [&](const LegVector& L) {
+    double u = 0.0;
+    for (Eigen::Index k = 0; k < 6; ++k)
+      u = std::max(u, std::max((L[k] - L0[k]) / (lim.leg_length_max - L0[k]), (L0[k] - L[k]) / (L0[k] - lim.leg_length_min)));
+    return u;
+  };
+  LateralRun r;
+  for (int i = 1; i <= 10000; ++i) {
+    VehicleState v;
+    v.time = i * c.dt;
+    const double side = v.time > 1.0 && v.time < 3.0 ? 1.0 : v.time >= 3.0 && v.time < 5.0 ? -1.0 : 0.0;
+    v.a_IVo_V = Vector3(v.time > 1.0 && v.time < 7.0 ? 3.0 : 0.0, a_y * side, 0.0);
+    const EngineStatus s = e.step(v);
+    e.solve_cueing();
+    r.guard += (s.flags & kEngineGuardActive) != 0;
+    if (i > 30) r.unplanned += (s.flags & kEngineMpcFallback) != 0;
+    chk(e.output().legs_command);
+    const WashoutOutput& w = e.output().washout;
+    const auto legs = [&](Vector3 p, Vector3 rpy) {
+      PlatformPose pose;
+      pose.R_BP = rotation_from_rpy(rpy);
+      pose.p_NoPo_B = p + h - pose.R_BP * h;
+      return leg_lengths(e.platform(), pose);
+    };
+    // The budget's own measure: ∂L/∂y·y + ∂L/∂roll·roll at the plan's pose (central
+    // differences here); and what a pose with only that sway and roll takes of the stroke.
+    constexpr double d = 1e-6;
+    const Vector3 dy(0, d, 0), dr(d, 0, 0);
+    const LegVector lat = (legs(w.p_head + dy, w.rpy) - legs(w.p_head - dy, w.rpy)) / (2 * d) * w.p_head.y() +
+                          (legs(w.p_head, w.rpy + dr) - legs(w.p_head, w.rpy - dr)) / (2 * d) * w.rpy.x();
+    r.lateral_use = std::max(r.lateral_use, use(L0 + lat));
+    r.lateral_pose_use = std::max(r.lateral_pose_use, use(legs(Vector3(0, w.p_head.y(), 0), Vector3(w.rpy.x(), 0, 0))));
+    r.total_use = std::max(r.total_use, use(e.output().legs_desired.length));
+    for (Eigen::Index k = 0; k < 6; ++k) r.lengths.push_back(e.output().legs_command.length[k]);
+  }
+  r.violations = chk.violations;
+  r.failed = e.mpc()->stats().failed;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("mpc: the lateral stroke budget holds sway and roll to their share of the stroke, and nothing else", "[mpc][slow]") {
+  // Without the budget sway and roll alone would take 0.95 of the stroke (the whole pose is
+  // held to 0.72 by the stroke rows); with 0.11 of it (config/cueing/mpc_few_false_cues.toml)
+  // they stay within it, by the budget's own linear measure at the plan's pose (the rows sit
+  // at the block ends: + 0.005), while the surge still takes the stroke the budget leaves
+  // (above 0.5). A pose of only that sway and roll (the Jacobian at neutral, not at the
+  // pitched and surged plan) takes at most a quarter more. Neither run needs the guard or
+  // leaves the legs' limits.
+  const LateralRun off = lateral_run(0.0, 5.0), on = lateral_run(0.11, 5.0);
+  INFO("sway and roll's stroke use: " << off.lateral_use << " without the budget, " << on.lateral_use
+                                      << " with 0.11 (a pose of only sway and roll: " << off.lateral_pose_use << ", "
+                                      << on.lateral_pose_use << "); whole pose " << off.total_use << ", " << on.total_use);
+  CHECK(off.lateral_use > 0.8);
+  CHECK(on.lateral_use <= 0.11 + 0.005);
+  CHECK(on.lateral_use > 0.1);  // and the budget is used
+  CHECK(on.lateral_pose_use <= 1.25 * 0.11);
+  CHECK(off.lateral_pose_use > 0.5);
+  CHECK(on.total_use > 0.5);
+  for (const LateralRun* r : {&off, &on}) {
+    CHECK(r->guard == 0);
+    CHECK(r->violations == 0);
+    CHECK(r->unplanned == 0);
+    CHECK(r->failed == 0);
+  }
+  // A drive without sway or roll never meets the budget's rows: the same commands (to the
+  // solver's arithmetic, 1e-9 m) with it as without.
+  const LateralRun straight_off = lateral_run(0.0, 0.0), straight_on = lateral_run(0.11, 0.0);
+  REQUIRE(straight_on.lengths.size() == straight_off.lengths.size());
+  double diff = 0.0;
+  for (std::size_t k = 0; k < straight_on.lengths.size(); ++k)
+    diff = std::max(diff, std::abs(straight_on.lengths[k] - straight_off.lengths[k]));
+  CHECK(diff < 1e-9);
+  CHECK(straight_on.total_use > 0.5);
 }
 
 namespace {

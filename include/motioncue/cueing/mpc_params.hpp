@@ -74,6 +74,12 @@ struct MpcParams {
   double approach_rate = 7.0;             ///< κ, 1/s (below the guard's approach curve)
   /// Fraction of each leg's stroke on either side of neutral the plan may use (≤ 1).
   double stroke_use_max = 0.72;
+  /// The lateral stroke budget (0: none): the part of each leg's excursion that the head's
+  /// sway and roll cause (linearised through the leg Jacobian, Σ ∂L/∂q_c·q_c over c = y,
+  /// roll) stays within this fraction of the leg's stroke on either side of neutral, at the
+  /// same knots as the stroke rows. It keeps the rest of the stroke for surge, pitch, heave and
+  /// yaw: a lane change then uses about what the washout uses (docs/cueing.md).
+  double lateral_stroke_use_max = 0.0;
   /// Roll and pitch rate limits of the plan (rad/s): perception thresholds for tilt.
   double roll_rate_max = 3.5 * M_PI / 180.0;
   double pitch_rate_max = 7.0 * M_PI / 180.0;
@@ -165,6 +171,9 @@ struct MpcParams {
       return ParamError{"approach_rate", "is " + fmt(p.approach_rate) + " 1/s; must be in (0, 100]"};
     if (!(p.stroke_use_max > 0.05 && p.stroke_use_max <= 1.0))
       return ParamError{"stroke_use_max", "is " + fmt(p.stroke_use_max) + "; must be in (0.05, 1]"};
+    if (!(p.lateral_stroke_use_max == 0.0 || (p.lateral_stroke_use_max >= 0.02 && p.lateral_stroke_use_max <= p.stroke_use_max)))
+      return ParamError{"lateral_stroke_use_max", "is " + fmt(p.lateral_stroke_use_max) +
+                                                      "; must be 0 (no budget) or in [0.02, stroke_use_max = " + fmt(p.stroke_use_max) + "]"};
     if (!(p.roll_rate_max > 0.0 && p.roll_rate_max <= 1.0))
       return ParamError{"roll_rate_max", "is " + fmt(p.roll_rate_max * 180 / M_PI) + " deg/s; must be in (0, 57.3]"};
     if (!(p.pitch_rate_max > 0.0 && p.pitch_rate_max <= 1.0))

@@ -237,12 +237,22 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
       throw ConfigError(ParamError{"stroke_margin", "leaves leg " + std::to_string(l + 1) +
                                                         " no stroke around its neutral length"});
   }
+  // The lateral stroke budget: the share of each leg's excursion that the head's sway and
+  // roll cause, Σ_{c ∈ {y, roll}} ∂L/∂q_c · q_c, within this fraction of the leg's stroke on
+  // either side of neutral (docs/cueing.md, "The lateral stroke budget").
+  lat_on_ = p.lateral_stroke_use_max > 0.0;
+  for (Eigen::Index l = 0; l < Eigen::Index(kLegs); ++l) {
+    const double L0 = model_.neutral_lengths()[l];
+    lat_lo_[l] = -p.lateral_stroke_use_max * (L0 - lim.leg_length_min);
+    lat_hi_[l] = p.lateral_stroke_use_max * (lim.leg_length_max - L0);
+  }
   app_lo_ = lo, app_hi_ = hi;
-  // Rows per knot: the legs' (length, speed, approach line, acceleration) and the two tilt
-  // rates; then, where the knot has tilt rows, one per capped perceived-rate axis and one
-  // per false-cue axis.
-  const auto fixed_rows = [](const Knot& kn) {
-    return int(kLegs) * (int(kn.len) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
+  // Rows per knot: the legs' (length, lateral budget, speed, approach line, acceleration) and
+  // the two tilt rates; then, where the knot has tilt rows, one per capped perceived-rate axis
+  // and one per false-cue axis.
+  const int lat_rows = int(lat_on_);
+  const auto fixed_rows = [lat_rows](const Knot& kn) {
+    return int(kLegs) * (int(kn.len) * (1 + lat_rows) + int(kn.vel) + int(kn.acc) + int(kn.vel)) + 2 * int(kn.tilt);
   };
   int n_pe = 0, n_fc = 0;
   for (double c : p.perceived_rate_error_max) n_pe += c > 0.0;
@@ -454,6 +464,12 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
       if (kn.len) {
         a_row.noalias() = Jl * kn.SqX;
         put(a_row, len_lo_[l] - len0, len_hi_[l] - len0);
+        if (lat_on_) {
+          // the excursion from sway (q_y) and roll (q_roll) alone, at U = 0 and per unit U
+          a_row.noalias() = Jl[1] * kn.SqX.row(1) + Jl[3] * kn.SqX.row(3);
+          const double lat0 = Jl[1] * q_fix[1] + Jl[3] * q_fix[3];
+          put(a_row, lat_lo_[l] - lat0, lat_hi_[l] - lat0);
+        }
       }
       if (kn.vel) {
         v_row.noalias() = Jl * kn.SqdX;

@@ -82,6 +82,8 @@ class MpcQp {
   std::vector<Knot> knots_;
   Eigen::Matrix<double, kNv, 1> rest_;
   LegVector len_lo_, len_hi_;         // the plan's length bounds per leg
+  LegVector lat_lo_, lat_hi_;         // the lateral stroke budget per leg (excursion from neutral; lat_on_)
+  bool lat_on_ = false;               // MpcParams::lateral_stroke_use_max > 0
   double app_lo_, app_hi_;            // the approach line's stroke ends
   // DAQP data (row-major A: m × nU).
   std::vector<double> Hs_, f_, A_, bu_, bl_;
