@@ -15,9 +15,9 @@ Objective: the mean over the drives of summary.json's perception error_index. Co
 max over the drives of the peak stroke use <= --stroke-bound ('base': the base
 configuration's, measured first) and the total guard time <= --guard-max-s (0); with
 --no-worse-than CONFIG also, on every drive, the false-cue time (s, summed over the six
-axes) and the peak perceived angular-rate error (rad/s, the largest of w_x, w_y, w_z) no
-higher than CONFIG's on that drive (the MPC issue's guardrails against the aggressive
-tuning, config/motioncue_aggressive.toml). Drives
+axes), the peak perceived angular-rate error (rad/s, the largest of w_x, w_y, w_z) and the
+peak stroke use no higher than CONFIG's on that drive (the MPC issue's guardrails against
+the aggressive tuning, config/motioncue_aggressive.toml). Drives
 default to the four shipped scenarios; --holdout drives (default mixed_drive.toml) are
 replayed with the base and the best tuning at the end, not tuned on.
 
@@ -146,12 +146,14 @@ def scores_of(rows: Sequence[dict]) -> Scores:
                   sum(r[sw.GUARD_S] for r in rows))
 
 
-def guardrail_excess(res: Scores, ref: Scores) -> tuple[float, float]:
-    """How far res exceeds ref on its worst drive: false-cue time (s) and peak perceived
-    angular-rate error (rad/s); <= 0 when no drive is worse."""
-    fc = max(false_cue_s(a) - false_cue_s(b) for a, b in zip(res.per_drive, ref.per_drive, strict=True))
-    pk = max(peak_rate_error(a) - peak_rate_error(b) for a, b in zip(res.per_drive, ref.per_drive, strict=True))
-    return fc, pk
+def guardrail_excess(res: Scores, ref: Scores) -> tuple[float, float, float]:
+    """How far res exceeds ref on its worst drive: false-cue time (s), peak perceived
+    angular-rate error (rad/s) and peak stroke use (fraction); <= 0 when no drive is worse."""
+    pairs = list(zip(res.per_drive, ref.per_drive, strict=True))
+    fc = max(false_cue_s(a) - false_cue_s(b) for a, b in pairs)
+    pk = max(peak_rate_error(a) - peak_rate_error(b) for a, b in pairs)
+    st = max(_figure(a, sw.PEAK_STROKE_USE) - _figure(b, sw.PEAK_STROKE_USE) for a, b in pairs)
+    return fc, pk, st
 
 
 class Evaluator:
@@ -346,7 +348,8 @@ def tune(a, log: Callable[[str], None]) -> int:
             try:
                 log(f"guardrails of {pathlib.Path(a.no_worse_than).name}, per drive: "
                     + ", ".join(f"{d.stem} {false_cue_s(r):.2f} s of false cues, peak perceived angular-rate error "
-                                f"{math.degrees(peak_rate_error(r)):.2f} deg/s" for d, r in zip(drives, rails.per_drive)))
+                                f"{math.degrees(peak_rate_error(r)):.2f} deg/s, peak stroke use "
+                                f"{_figure(r, sw.PEAK_STROKE_USE):.4f}" for d, r in zip(drives, rails.per_drive)))
             except FigureError as e:
                 raise ov.OverrideError(f"--no-worse-than {a.no_worse_than}: {e}") from None
         study = make_study(a.seed, a.startup)
@@ -392,11 +395,13 @@ def tune(a, log: Callable[[str], None]) -> int:
                     if rails is not None:
                         tr.set_constraint("false_cue_s_over_guardrail", c[2])
                         tr.set_constraint("peak_rate_error_radps_over_guardrail", c[3])
+                        tr.set_constraint("peak_stroke_use_over_guardrail", c[4])
                     study.tell(tr, res.mean_index)
                     row.update({"mean_error_index": res.mean_index, "max_peak_stroke_use": res.max_stroke_use,
                                 "guard_active_s": res.guard_s, "feasible": feasible, "state": "complete", "why": ""})
                     if rails is not None:
                         row["false_cue_s_over_guardrail"], row["peak_rate_error_radps_over_guardrail"] = c[2], c[3]
+                        row["peak_stroke_use_over_guardrail"] = c[4]
                     for d, r, (fc_s, pk_r) in zip(drives, res.per_drive, figures, strict=True):
                         row[f"error_index.{d.stem}"] = r[sw.ERROR_INDEX]
                         row[f"peak_stroke_use.{d.stem}"] = r[sw.PEAK_STROKE_USE]
@@ -434,7 +439,7 @@ def tune(a, log: Callable[[str], None]) -> int:
                    f"objective: mean error index over {len(drives)} drives, plant {a.plant or 'as configured'}",
                    f"constraints: peak stroke use <= {bound:.4f} ({'the base' if a.stroke_bound == 'base' else 'given'}), "
                    f"guard time <= {a.guard_max_s:g} s"
-                   + (f"; per drive false-cue time and peak perceived angular-rate error <= "
+                   + (f"; per drive false-cue time, peak perceived angular-rate error and peak stroke use <= "
                       f"{pathlib.Path(a.no_worse_than).name}'s" if rails is not None else ""),
                    f"search: {search_s:.0f} s for {len(trials)} evaluations ({ev.replays} replays in all) "
                    f"on {n_workers} worker(s)"]
@@ -473,9 +478,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--stroke-bound", default="base", help="max peak stroke use: a number or 'base' (default)")
     p.add_argument("--guard-max-s", type=float, default=0.0, help="max total guard time (default 0)")
     p.add_argument("--no-worse-than", metavar="CONFIG",
-                   help="engine TOML whose false-cue time and peak perceived angular-rate error no drive may "
-                        "exceed (e.g. config/motioncue_aggressive.toml); replayed with its own engine file, "
-                        "--plant applied")
+                   help="engine TOML whose false-cue time, peak perceived angular-rate error and peak stroke "
+                        "use no drive may exceed (e.g. config/motioncue_aggressive.toml); replayed with its own "
+                        "engine file, --plant applied")
     p.add_argument("--out", required=True)
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")

@@ -53,10 +53,12 @@ def test_seeded_search_is_the_same_for_any_worker_count(motioncue, tmp_path):
     assert "best tuning" in r.stdout
 
 
-def summary_row(fc, pk):
-    """A flattened summary.json with the given false-cue times (s) and angular-rate peaks (rad/s) per axis."""
+def summary_row(fc, pk, stroke=0.5):
+    """A flattened summary.json with the given false-cue times (s) and angular-rate peaks (rad/s) per axis,
+    and a peak stroke use."""
     from motioncue import tune as tn
-    row = {}
+    from motioncue import sweep as sw
+    row = {sw.PEAK_STROKE_USE: stroke}
     for k, a in enumerate(tn.AXES):
         row[f"perception.axes.{a}.false_cue_s"] = fc[k]
         if a.startswith("w_"):
@@ -70,18 +72,30 @@ def test_guardrails_compare_each_drive_with_the_reference():
                      summary_row([0, 0, 0, 0, 0.5, 0], [0.05, 0.05, 0.3])],  # drive 2: 0.5 s, 0.3 rad/s
                     1.0, 0.5, 0.0)
     same = tn.Scores(ref.per_drive, 1.0, 0.5, 0.0)
-    assert tn.guardrail_excess(same, ref) == (0.0, 0.0)
+    assert tn.guardrail_excess(same, ref) == (0.0, 0.0, 0.0)
     # Better on drive 1, worse on drive 2 by 0.25 s and 0.05 rad/s: the worst drive counts,
     # not the sum (drive 1's 1.5 s of slack does not buy drive 2's excess).
     mixed = tn.Scores([summary_row([0.5, 0, 0, 0, 0, 0], [0.1, 0.1, 0.1]),
                        summary_row([0, 0.25, 0, 0, 0.5, 0], [0.05, 0.35, 0.1])], 1.0, 0.5, 0.0)
-    fc, pk = tn.guardrail_excess(mixed, ref)
-    assert abs(fc - 0.25) < 1e-12 and abs(pk - 0.05) < 1e-12
+    fc, pk, st = tn.guardrail_excess(mixed, ref)
+    assert abs(fc - 0.25) < 1e-12 and abs(pk - 0.05) < 1e-12 and st == 0.0
     # Better everywhere: negative, the smallest slack.
     better = tn.Scores([summary_row([0.5, 0, 0, 0, 0, 0], [0.1, 0.1, 0.1]),
                         summary_row([0, 0, 0, 0, 0.25, 0], [0.05, 0.2, 0.1])], 1.0, 0.5, 0.0)
-    fc, pk = tn.guardrail_excess(better, ref)
-    assert abs(fc + 0.25) < 1e-12 and abs(pk + 0.1) < 1e-12
+    fc, pk, st = tn.guardrail_excess(better, ref)
+    assert abs(fc + 0.25) < 1e-12 and abs(pk + 0.1) < 1e-12 and st == 0.0
+    # The peak stroke use per drive, the same way: the lane change at 0.23 may not become 0.25
+    # because another drive has stroke to spare.
+    ref_st = tn.Scores([summary_row([0] * 6, [0] * 3, 0.72), summary_row([0] * 6, [0] * 3, 0.23)], 1.0, 0.72, 0.0)
+    res_st = tn.Scores([summary_row([0] * 6, [0] * 3, 0.60), summary_row([0] * 6, [0] * 3, 0.25)], 1.0, 0.60, 0.0)
+    assert abs(tn.guardrail_excess(res_st, ref_st)[2] - 0.02) < 1e-12
+    assert abs(tn.guardrail_excess(ref_st, res_st)[2] - 0.12) < 1e-12  # the other way round: drive 1 is worse
+    better_st = tn.Scores([summary_row([0] * 6, [0] * 3, 0.70), summary_row([0] * 6, [0] * 3, 0.20)], 1.0, 0.70, 0.0)
+    assert abs(tn.guardrail_excess(better_st, ref_st)[2] + 0.02) < 1e-12  # better on both: the smallest slack
+    # A drive without the figure is an error of that trial (FigureError), not a silent 0 or NaN.
+    broken = tn.Scores([summary_row([0] * 6, [0] * 3, 0.70), summary_row([0] * 6, [0] * 3, float("nan"))], 1.0, 0.70, 0.0)
+    with pytest.raises(tn.FigureError):
+        tn.guardrail_excess(broken, ref_st)
 
 
 def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
@@ -104,15 +118,18 @@ def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
     stems = ["short_brake", "short_turn"]
     base = trials[0]
     assert float(base["false_cue_s_over_guardrail"]) == 0.0 and float(base["peak_rate_error_radps_over_guardrail"]) == 0.0
+    assert float(base["peak_stroke_use_over_guardrail"]) == 0.0
     assert base["feasible"] == "true"
     for t in trials:
         fc = max(float(t[f"false_cue_s.{s}"]) - float(base[f"false_cue_s.{s}"]) for s in stems)
         pk = max(float(t[f"peak_rate_error_radps.{s}"]) - float(base[f"peak_rate_error_radps.{s}"]) for s in stems)
+        st = max(float(t[f"peak_stroke_use.{s}"]) - float(base[f"peak_stroke_use.{s}"]) for s in stems)
         assert abs(fc - float(t["false_cue_s_over_guardrail"])) < 1e-12
         assert abs(pk - float(t["peak_rate_error_radps_over_guardrail"])) < 1e-12
-        ok = fc <= 0 and pk <= 0 and float(t["max_peak_stroke_use"]) <= 1 and float(t["guard_active_s"]) <= 0
+        assert abs(st - float(t["peak_stroke_use_over_guardrail"])) < 1e-12
+        ok = fc <= 0 and pk <= 0 and st <= 0 and float(t["max_peak_stroke_use"]) <= 1 and float(t["guard_active_s"]) <= 0
         assert (t["feasible"] == "true") == ok
-    assert r.returncode == 0 and "per drive false-cue time and peak perceived angular-rate error" in r.stdout
+    assert r.returncode == 0 and "per drive false-cue time, peak perceived angular-rate error and peak stroke use" in r.stdout
     # The score table shows the guardrails against the best trial's figures, per drive.
     best = min((t for t in trials if t["feasible"] == "true"), key=lambda t: float(t["mean_error_index"]))
     line = next(x for x in r.stdout.splitlines() if x.startswith("| short_turn |"))
