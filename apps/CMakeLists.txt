@@ -7,7 +7,14 @@ add_executable(motioncue_cli
   motioncue/check_command.cpp
 )
 set_target_properties(motioncue_cli PROPERTIES OUTPUT_NAME motioncue)
-target_link_libraries(motioncue_cli PRIVATE motioncue::motioncue motioncue_daemon CLI11::CLI11 motioncue_warnings)
+target_link_libraries(motioncue_cli PRIVATE motioncue::motioncue CLI11::CLI11 motioncue_warnings)
+# replay --lcm-log reads the daemon's logs: only where the daemon is built (it needs LCM).
+if(MOTIONCUE_BUILD_DAEMON)
+  target_link_libraries(motioncue_cli PRIVATE motioncue_daemon)
+  target_compile_definitions(motioncue_cli PRIVATE MOTIONCUE_WITH_DAEMON=1)
+else()
+  target_compile_definitions(motioncue_cli PRIVATE MOTIONCUE_WITH_DAEMON=0)
+endif()
 install(TARGETS motioncue_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The vendor's loop of the README, built by CI.
@@ -18,6 +25,10 @@ target_link_libraries(motioncue_example_vendor_loop PRIVATE motioncue::motioncue
 # (motioncue_light_optimisation; CLI11 at -O3 was 22 s of motioncuectl's 26). The motioncue
 # command keeps -O3: its ik, fk and dynamics commands run the header-only kinematics in its
 # own files.
+
+if(NOT MOTIONCUE_BUILD_DAEMON)
+  return()  # the daemon, motioncuectl and the bridges need LCM (MOTIONCUE_BUILD_DAEMON)
+endif()
 
 # motioncued: the headless daemon.
 add_executable(motioncued motioncued/main.cpp motioncued/latency_test.cpp)

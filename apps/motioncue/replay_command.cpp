@@ -7,9 +7,11 @@
 #include <mutex>
 #include <thread>
 
-#include "motioncue/daemon/daemon_config.hpp"
 #include "commands.hpp"
+#if MOTIONCUE_WITH_DAEMON
+#include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/lcm_log_stream.hpp"
+#endif
 #include "motioncue/config/config_paths.hpp"
 #include "motioncue/config/scenario_config.hpp"
 #include "motioncue/config/vehicle_csv.hpp"
@@ -64,6 +66,7 @@ report::TimeseriesFormat format_of(const ReplayArgs& a) {
   return a.format == "hdf5" ? report::TimeseriesFormat::Hdf5 : report::TimeseriesFormat::Csv;
 }
 
+#if MOTIONCUE_WITH_DAEMON
 int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   const std::string file = a.lcm_logs.front();
   // The daemon's settings of the log's configuration (the engine's come with overrides in `c`).
@@ -91,6 +94,13 @@ int run_lcm_log(const ReplayArgs& a, const EngineConfig& c) {
   if (!a.quiet) print_summary(s, a.out, !a.no_figures, report::timeseries_file_name(format_of(a)));
   return same ? 0 : 3;
 }
+#else
+int run_lcm_log(const ReplayArgs&, const EngineConfig&) {
+  throw ConfigError("", 0, "--lcm-log",
+                    "this motioncue was built without the daemon and LCM (MOTIONCUE_BUILD_DAEMON=OFF); "
+                    "rebuild with -DMOTIONCUE_BUILD_DAEMON=ON to replay a daemon's log");
+}
+#endif
 
 // The report folder of configuration k in a comparison: its file's stem, or, where two
 // configurations share a stem (a/motioncue.toml, b/motioncue.toml), "<folder>_<stem>".

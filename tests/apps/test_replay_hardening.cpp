@@ -60,6 +60,7 @@ TEST_CASE("replay: a scenario of a day, or a CSV spanning one, exits 2 at once n
   CHECK_FALSE(fs::exists(dir.path / "c"));
 }
 
+#if MOTIONCUE_WITH_DAEMON
 TEST_CASE("replay --lcm-log: a crafted header exits 2 with the byte offset (was SIGSEGV), no commands exits 2 with no folder",
           "[replay][hardening]") {
   test::TempDir dir;
@@ -77,3 +78,15 @@ TEST_CASE("replay --lcm-log: a crafted header exits 2 with the byte offset (was 
   CHECK_FALSE(fs::exists(dir.path / "a"));
   CHECK_FALSE(fs::exists(dir.path / "b"));
 }
+#else
+TEST_CASE("replay --lcm-log in a build without the daemon exits 2 naming the build switch, no folder", "[replay][hardening]") {
+  test::TempDir dir;
+  const fs::path log = dir.path / "any.lcm";
+  test::write_file(log, "not read");
+  auto r = hardened_cli("replay --lcm-log '" + log.string() + "' --no-figures --out '" + (dir.path / "a").string() + "'", dir.path);
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--lcm-log") && Catch::Contains("MOTIONCUE_BUILD_DAEMON=OFF"));
+  CHECK_FALSE(fs::exists(dir.path / "a"));
+}
+#endif
