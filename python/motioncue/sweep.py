@@ -51,10 +51,20 @@ from . import overrides as ov
 
 
 
+try:  # written by python/CMakeLists.txt into the build tree's copy of the package
+    from . import _build_paths
+except ImportError:  # the source tree's python/motioncue, imported directly
+    _build_paths = None
+
+
 def _project_root() -> pathlib.Path:
-    """The source tree, where the shipped config/ and build/bin/motioncue are. This file is
-    python/motioncue/sweep.py there, but the venv imports the build tree's copy,
-    build/python/motioncue/sweep.py: so look upwards for the tree's own markers."""
+    """The source tree, where the shipped config/ is. This file is python/motioncue/sweep.py
+    there, but the venv imports a build tree's copy, BUILD/python/motioncue/sweep.py: the build
+    wrote the source tree's path beside it; without that, look upwards for the tree's markers."""
+    if _build_paths is not None:
+        p = pathlib.Path(_build_paths.SOURCE_DIR)
+        if (p / "config" / "motioncue.toml").is_file():
+            return p
     here = pathlib.Path(__file__).resolve()
     for p in here.parents:
         if (p / "scripts" / "setup.sh").is_file() and (p / "config" / "motioncue.toml").is_file():
@@ -63,7 +73,10 @@ def _project_root() -> pathlib.Path:
 
 
 HERE = _project_root()
-DEFAULT_MOTIONCUE = str(HERE / "build" / "bin" / "motioncue")
+# This build's motioncue tool (the build the package was imported from; build/bin/motioncue of
+# the source tree for the source copy): the one whose library the "module" runner calls.
+DEFAULT_MOTIONCUE = (_build_paths.MOTIONCUE_CLI if _build_paths is not None and _build_paths.MOTIONCUE_CLI
+                     else str(HERE / "build" / "bin" / "motioncue"))
 SHIPPED_DRIVES = ["config/scenarios/thesis_case1.toml", "config/scenarios/thesis_case2.toml",
                   "config/scenarios/double_lane_change.toml", "config/scenarios/hard_brake.toml"]
 # summary.json keys that measure the machine or name files, not the result (as

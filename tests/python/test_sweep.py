@@ -3,6 +3,7 @@ replays bit for bit; a restart skips done runs; a worker that dies is retried an
 import csv
 import json
 import math
+import os
 import pathlib
 import shutil
 import subprocess
@@ -45,10 +46,14 @@ def test_defaults_are_the_source_trees_files_from_the_imported_copy():
     """docs/sweeps.md runs `python -m motioncue.tune --plant off ...` with no --motioncue, --config
     or --scenario: the package the venv imports is the build tree's copy (build/python), and
     its defaults must still be the source tree's config/ and build/bin/motioncue (they were
-    build/config/... and build/build/bin/motioncue)."""
+    build/config/... and build/build/bin/motioncue). In a build tree elsewhere (cmake -B
+    /tmp/other) the tool is that build's own (ctest's MOTIONCUE_CLI), the config the source's."""
     from motioncue import tune
     assert sweep.HERE == ROOT, f"imported from {sweep.__file__}"
-    assert pathlib.Path(sweep.DEFAULT_MOTIONCUE) == ROOT / "build" / "bin" / "motioncue"
+    exe = pathlib.Path(os.environ.get("MOTIONCUE_CLI", ROOT / "build" / "bin" / "motioncue"))
+    assert pathlib.Path(sweep.DEFAULT_MOTIONCUE).resolve() == exe.resolve()
+    assert pathlib.Path(sweep.__file__).resolve().parents[1] == exe.resolve().parents[1] / "python", \
+        "the package is this build's copy, beside its tool"
     for s in sweep.SHIPPED_DRIVES:
         assert (sweep.HERE / s).is_file(), s
     assert tune.DEFAULT_SPACE.is_file() and tune.DEFAULT_CONFIG.is_file()
