@@ -26,27 +26,26 @@ target_link_libraries(motioncue_example_vendor_loop PRIVATE motioncue::motioncue
 # command keeps -O3: its ik, fk and dynamics commands run the header-only kinematics in its
 # own files.
 
-if(NOT MOTIONCUE_BUILD_DAEMON)
-  return()  # the daemon, motioncuectl and the bridges need LCM (MOTIONCUE_BUILD_DAEMON)
+# The daemon, motioncuectl and the bridges need LCM: only with MOTIONCUE_BUILD_DAEMON.
+if(MOTIONCUE_BUILD_DAEMON)
+  # motioncued: the headless daemon.
+  add_executable(motioncued motioncued/main.cpp motioncued/latency_test.cpp)
+  target_link_libraries(motioncued PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
+  motioncue_light_optimisation(motioncued)
+  install(TARGETS motioncued RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  # motioncuectl: the operator's engage | park | reset | status, acknowledged.
+  add_executable(motioncuectl motioncuectl/main.cpp)
+  target_link_libraries(motioncuectl PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
+  motioncue_light_optimisation(motioncuectl)
+  install(TARGETS motioncuectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  # The simulator bridges (docs/integrations.md): one command per source.
+  foreach(_b beamng lfs generic)
+    add_executable(motioncue_bridge_${_b} bridges/${_b}_main.cpp)
+    set_target_properties(motioncue_bridge_${_b} PROPERTIES OUTPUT_NAME motioncue-bridge-${_b})
+    target_link_libraries(motioncue_bridge_${_b} PRIVATE motioncue_bridges CLI11::CLI11 motioncue_warnings)
+    motioncue_light_optimisation(motioncue_bridge_${_b})
+    install(TARGETS motioncue_bridge_${_b} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endforeach()
 endif()
-
-# motioncued: the headless daemon.
-add_executable(motioncued motioncued/main.cpp motioncued/latency_test.cpp)
-target_link_libraries(motioncued PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
-motioncue_light_optimisation(motioncued)
-install(TARGETS motioncued RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-# motioncuectl: the operator's engage | park | reset | status, acknowledged.
-add_executable(motioncuectl motioncuectl/main.cpp)
-target_link_libraries(motioncuectl PRIVATE motioncue_daemon CLI11::CLI11 motioncue_warnings)
-motioncue_light_optimisation(motioncuectl)
-install(TARGETS motioncuectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-# The simulator bridges (docs/integrations.md): one command per source.
-foreach(_b beamng lfs generic)
-  add_executable(motioncue_bridge_${_b} bridges/${_b}_main.cpp)
-  set_target_properties(motioncue_bridge_${_b} PROPERTIES OUTPUT_NAME motioncue-bridge-${_b})
-  target_link_libraries(motioncue_bridge_${_b} PRIVATE motioncue_bridges CLI11::CLI11 motioncue_warnings)
-  motioncue_light_optimisation(motioncue_bridge_${_b})
-  install(TARGETS motioncue_bridge_${_b} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endforeach()

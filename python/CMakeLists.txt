@@ -52,7 +52,10 @@ endif()
 # Where this build's package finds the source tree (the shipped config/) and this build's own
 # motioncue tool, the defaults of motioncue.sweep and motioncue.tune: the package is imported
 # from BUILD/python, and BUILD need not be the source tree's build/ (docs/sweeps.md).
-if(TARGET motioncue_cli)
+# A multi-config generator (Ninja Multi-Config, Visual Studio, Xcode) has one tool per
+# configuration but one package folder: there the package names none (pass --motioncue).
+get_property(_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(TARGET motioncue_cli AND NOT _multi_config)
   set(_py_cli "r\"$<TARGET_FILE:motioncue_cli>\"")
 else()
   set(_py_cli "None")

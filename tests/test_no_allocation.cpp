@@ -128,8 +128,9 @@ TEST_CASE("an engine tick never allocates and prints nothing (CVODE, fixed-step 
 TEST_CASE("an engine tick with the MPC never allocates, its solves neither, after the first", "[alloc][engine][mpc]") {
   // The 1 kHz side (playing plans, switching them, posting requests) must not allocate.
   // The solve is not real-time (a worker thread or between ticks offline), but it has its
-  // workspace from construction: counted too, after a warm-up, and reported. Both shipped
-  // MPCs: the default and the few-false-cues file (its dead-zone and lateral-budget rows).
+  // workspace from construction: none after a warm-up either (until 2026-12-25 two constraint
+  // rows were local vectors, 1400 allocations over 800 solves). Both shipped MPCs: the
+  // default and the few-false-cues file (its dead-zone and lateral-budget rows).
   for (const char* file : {"motioncue_mpc.toml", "motioncue_mpc_few_false_cues.toml"}) {
   INFO(file);
   EngineConfig c = load_engine_config(test::config_dir() / file);
@@ -158,6 +159,6 @@ TEST_CASE("an engine tick with the MPC never allocates, its solves neither, afte
   INFO("solve allocations over " << e.mpc()->stats().solves << " solves: " << solve_allocations);
   CHECK(tick_allocations == 0);
   CHECK(e.mpc()->stats().solves > 700);
-  WARN(file << ": MPC solves allocated " << solve_allocations << " times over 700 solves (not real-time; reported)");
+  CHECK(solve_allocations == 0);
   }
 }

@@ -62,7 +62,7 @@ def _project_root() -> pathlib.Path:
     there, but the venv imports a build tree's copy, BUILD/python/motioncue/sweep.py: the build
     wrote the source tree's path beside it; without that, look upwards for the tree's markers."""
     if _build_paths is not None:
-        p = pathlib.Path(_build_paths.SOURCE_DIR)
+        p = pathlib.Path(_build_paths.SOURCE_DIR).resolve()
         if (p / "config" / "motioncue.toml").is_file():
             return p
     here = pathlib.Path(__file__).resolve()
@@ -74,9 +74,11 @@ def _project_root() -> pathlib.Path:
 
 HERE = _project_root()
 # This build's motioncue tool (the build the package was imported from; build/bin/motioncue of
-# the source tree for the source copy): the one whose library the "module" runner calls.
-DEFAULT_MOTIONCUE = (_build_paths.MOTIONCUE_CLI if _build_paths is not None and _build_paths.MOTIONCUE_CLI
-                     else str(HERE / "build" / "bin" / "motioncue"))
+# the source tree for the source copy): the one whose library the "module" runner calls. None
+# where the build has no tool of its own (MOTIONCUE_BUILD_APPS=OFF, a multi-config generator):
+# then --motioncue is required (Options), never another build's tool.
+DEFAULT_MOTIONCUE: str | None = (_build_paths.MOTIONCUE_CLI if _build_paths is not None
+                                 else str(HERE / "build" / "bin" / "motioncue"))
 SHIPPED_DRIVES = ["config/scenarios/thesis_case1.toml", "config/scenarios/thesis_case2.toml",
                   "config/scenarios/double_lane_change.toml", "config/scenarios/hard_brake.toml"]
 # summary.json keys that measure the machine or name files, not the result (as
@@ -127,7 +129,7 @@ class Run:
 
 @dataclasses.dataclass
 class Options:
-    motioncue: str = DEFAULT_MOTIONCUE
+    motioncue: str | None = DEFAULT_MOTIONCUE
     plant: str | None = None          # "on" / "off": override the configurations'
     decimate: int = DEFAULT_DECIMATE
     retries: int = 2                  # runner "process": extra attempts of a task whose replay was killed by a signal
@@ -140,8 +142,12 @@ class Options:
     test_kill_once: str | None = None
 
     def __post_init__(self):
+        if self.motioncue is None:
+            raise ov.OverrideError("this build of the package has no motioncue tool of its own "
+                                   "(built with MOTIONCUE_BUILD_APPS=OFF or a multi-config generator): "
+                                   "pass --motioncue PATH")
         if self.runner is None:
-            same = os.path.abspath(self.motioncue) == os.path.abspath(DEFAULT_MOTIONCUE)
+            same = DEFAULT_MOTIONCUE is not None and os.path.abspath(self.motioncue) == os.path.abspath(DEFAULT_MOTIONCUE)
             self.runner = "module" if same else "process"
         if self.runner not in ("module", "process"):
             raise ov.OverrideError(f"runner {self.runner!r}: must be 'module' or 'process'")

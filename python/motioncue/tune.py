@@ -213,21 +213,23 @@ def score_table(drives: Sequence[sw.Drive], holdout: Sequence[sw.Drive], base: S
                 base_hold: Scores | None, best_hold: Scores | None, base_name: str,
                 rails: Scores | None = None, rails_name: str = "") -> list[str]:
     """The base against the best, per drive; with the guardrails' configuration (--no-worse-than)
-    also its false-cue time and peak perceived angular-rate error against the best's."""
+    also its false-cue time, peak perceived angular-rate error and peak stroke use (to four
+    places: the guardrail's margins can be a thousandth) against the best's."""
     head = f"| drive | error index: {base_name} | tuned | peak stroke use: {base_name} | tuned | guard s: tuned |"
     rule = "|---|---|---|---|---|---|"
     if rails is not None:
         head += (f" false cues s: {rails_name} | tuned | peak perceived angular-rate error deg/s: {rails_name} |"
-                 " tuned |")
-        rule += "---|---|---|---|"
+                 f" tuned | peak stroke use: {rails_name} | tuned |")
+        rule += "---|---|---|---|---|---|"
 
     def guard_cells(r: dict | None, b: dict | None) -> str:
         if rails is None:
             return ""
         if r is None:
-            return " | | | |"
+            return " | | | | | |"
         return (f" {false_cue_s(r):.2f} | {false_cue_s(b):.2f} | {math.degrees(peak_rate_error(r)):.2f} | "
-                f"{math.degrees(peak_rate_error(b)):.2f} |")
+                f"{math.degrees(peak_rate_error(b)):.2f} | {_figure(r, sw.PEAK_STROKE_USE):.4f} | "
+                f"{_figure(b, sw.PEAK_STROKE_USE):.4f} |")
 
     lines = [head, rule]
     rails_rows = rails.per_drive if rails is not None else [None] * len(drives)

@@ -87,6 +87,10 @@ TEST_CASE("mpc config: the shipped file loads, a bad or missing value is named w
   CHECK_THAT(e.what(), Catch::Contains("is 0.9; must be 0 (no budget) or in [0.02, stroke_use_max = 0.72]"));
   e = bad("stroke_use_max = 0.72", "stroke_use_max = 0.72\nlateral_stroke_use_max = -0.1");
   CHECK(e.key() == "[mpc.limits] lateral_stroke_use_max");
+  e = bad("stroke_use_max = 0.72", "stroke_use_max = 0.72\nlateral_stroke_use_max = 0.01");  // in (0, 0.02): a typo, not a budget
+  CHECK(e.key() == "[mpc.limits] lateral_stroke_use_max");
+  CHECK_THAT(e.what(), Catch::Contains("is 0.01; must be 0 (no budget) or in [0.02"));
+  CHECK(load_engine_config(test::config_dir() / "motioncue_mpc_few_false_cues.toml").mpc.lateral_stroke_use_max == 0.11);
   e = bad("perception = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]", "perception = [1.0, 1.0]");
   CHECK(e.key() == "[mpc.weights] perception");
   e = bad("prediction = \"decay\"", "prediction = \"psychic\"");

@@ -59,6 +59,38 @@ def test_defaults_are_the_source_trees_files_from_the_imported_copy():
     assert tune.DEFAULT_SPACE.is_file() and tune.DEFAULT_CONFIG.is_file()
 
 
+def test_a_build_tree_elsewhere_defaults_to_its_own_tool_and_the_recorded_source(tmp_path):
+    """A copy of the package in a folder outside the source tree (as /tmp/other/python of
+    `cmake -B /tmp/other`), with the _build_paths.py its build would write: the source tree is
+    the recorded one and the tool that build's, not the source's build/bin/motioncue (the
+    upward search alone finds no source tree from tmp_path and took the copy's grandparent). A
+    build without a tool of its own asks for --motioncue instead of borrowing another's."""
+    pkg = pathlib.Path(sweep.__file__).resolve().parent
+    other = tmp_path / "other" / "python"
+    shutil.copytree(pkg, other / "motioncue", ignore=shutil.ignore_patterns("__pycache__", "_build_paths.py"))
+    probe = ("from motioncue import sweep, overrides as ov\n"
+             "print(sweep.__file__); print(sweep.HERE); print(sweep.DEFAULT_MOTIONCUE)\n"
+             "try:\n    sweep.Options()\n    print('no error')\n"
+             "except ov.OverrideError as e:\n    print('error:', e)\n")
+    env = dict(os.environ, PYTHONPATH=str(other), PYTHONDONTWRITEBYTECODE="1")
+
+    def run(cli):
+        (other / "motioncue" / "_build_paths.py").write_text(f"SOURCE_DIR = r{str(ROOT)!r}\nMOTIONCUE_CLI = {cli}\n")
+        r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        return r.stdout.splitlines()
+
+    tool = str(tmp_path / "other" / "bin" / "motioncue")
+    imported, here, default, options = run(f"r{tool!r}")
+    assert pathlib.Path(imported).resolve().parent == (other / "motioncue").resolve(), "the copy was imported"
+    assert pathlib.Path(here) == ROOT
+    assert default == tool
+    assert options == "no error"
+    _, here, default, options = run("None")
+    assert pathlib.Path(here) == ROOT and default == "None"
+    assert options.startswith("error:") and "--motioncue PATH" in options
+
+
 # ---- bad input ------------------------------------------------------------------------------
 
 def test_unknown_key_refused_naming_key_value_file(motioncue, tmp_path):

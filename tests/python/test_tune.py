@@ -100,8 +100,9 @@ def test_guardrails_compare_each_drive_with_the_reference():
 
 def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
     # The reference is the base itself: trial 0 meets it exactly and is feasible; every trial is
-    # feasible exactly when no drive has more false-cue time or a higher angular-rate peak than
-    # trial 0's (and its stroke and guard bounds hold), recomputed here from its columns.
+    # feasible exactly when no drive has more false-cue time, a higher angular-rate peak or a
+    # higher peak stroke use than trial 0's (and its stroke and guard bounds hold), recomputed
+    # here from its columns.
     args = [sys.executable, "-m", "motioncue.tune", "--motioncue", motioncue, "--config", AGGRESSIVE,
             "--space", "", "--param", "cueing:translational.x.gain=0.2:0.6",
             "--param", "cueing:tilt.x.rate_limit_degps=3:12", "--plant", "off", "--stroke-bound", "1",
@@ -134,10 +135,12 @@ def test_no_worse_than_constrains_every_trial(motioncue, tmp_path):
     best = min((t for t in trials if t["feasible"] == "true"), key=lambda t: float(t["mean_error_index"]))
     line = next(x for x in r.stdout.splitlines() if x.startswith("| short_turn |"))
     cells = [c.strip() for c in line.strip("|").split("|")]
-    assert len(cells) == 10
+    assert len(cells) == 12
     assert cells[6] == f"{float(base['false_cue_s.short_turn']):.2f}"
     assert cells[7] == f"{float(best['false_cue_s.short_turn']):.2f}"
     assert cells[9] == f"{math.degrees(float(best['peak_rate_error_radps.short_turn'])):.2f}"
+    assert cells[10] == f"{float(base['peak_stroke_use.short_turn']):.4f}"  # the base is the guardrails' file here
+    assert cells[11] == f"{float(best['peak_stroke_use.short_turn']):.4f}"
 
 
 def test_no_worse_than_a_missing_or_broken_file_is_refused_before_anything_runs(motioncue, tmp_path):

@@ -324,6 +324,8 @@ MpcQp::MpcQp(const MpcParams& p, const WashoutParams& reference, const PlatformP
   }
   setup_ = true;
   x_sol_.assign(std::size_t(nU_), 0.0);
+  a_row_.setZero(nU_);
+  v_row_.setZero(nU_);
   lam_.assign(std::size_t(m_), 0.0);
   g_vec_ = Vec::Zero(nU_), x0_ = Vec::Zero(kNx), xv_ = Vec::Zero(kNv), yref_ = Vec::Zero(6 * (N_ + 1));
   U_ = Vec::Zero(nU_);
@@ -421,7 +423,8 @@ int MpcQp::solve(const MpcCueing::Request& r, const MpcCueing::Plan& prev, const
   const double T = Ts_;
   LegVector L, bias;
   Matrix6 J;
-  Eigen::Matrix<double, 1, Eigen::Dynamic> a_row(nU_), v_row(nU_);
+  Eigen::Matrix<double, 1, Eigen::Dynamic>& a_row = a_row_;  // the workspace: no allocation per solve
+  Eigen::Matrix<double, 1, Eigen::Dynamic>& v_row = v_row_;
   Eigen::Matrix<double, 6, 1> q_fix, qd_fix, qdd_fix, qbar, qdbar, qddbar;
   const auto put = [&](const Eigen::Matrix<double, 1, Eigen::Dynamic>& unscaled, double lo, double hi) {
     const double n = (unscaled.cwiseProduct(scale_.transpose())).norm();

@@ -87,6 +87,7 @@ class MpcQp {
   double app_lo_, app_hi_;            // the approach line's stroke ends
   // DAQP data (row-major A: m × nU).
   std::vector<double> Hs_, f_, A_, bu_, bl_;
+  Eigen::Matrix<double, 1, Eigen::Dynamic> a_row_, v_row_;  // one constraint row, unscaled (solve's workspace)
   std::vector<int> sense_;
   DAQPProblem qp_{};
   DAQPWorkspace work_{};
