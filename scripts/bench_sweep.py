@@ -40,7 +40,8 @@ def main():
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--plant", choices=["on", "off"])
-    p.add_argument("--motioncue", default=sweep.DEFAULT_MOTIONCUE)
+    p.add_argument("--motioncue", default=sweep.DEFAULT_MOTIONCUE, required=sweep.DEFAULT_MOTIONCUE is None,
+                   help="the motioncue program (default: this build's; required where the build has none)")
     p.add_argument("--tunings-per-task", type=int, default=1)
     p.add_argument("--runner", choices=["module", "process"], default="module",
                    help="the sweep's: replays in the workers' processes (module) or a motioncue replay per task")

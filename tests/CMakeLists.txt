@@ -304,8 +304,11 @@ endif()
 
 # The Python sweeps and tuner (python/motioncue, issue 19): pytest in the project venv made by
 # scripts/setup.sh, on two 3 s drives (40 s to 160 s on these 2 loaded cores: three LocalClusters start).
-# Only where this tree builds the package: elsewhere the venv would import another build's.
-if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS AND MOTIONCUE_BUILD_PYTHON)
+# Only where this tree builds the package (elsewhere the venv would import another build's)
+# and has one tool for it (a multi-config generator has one per configuration: the package
+# then names none, docs/sweeps.md).
+get_property(_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(MOTIONCUE_BUILD_TESTS AND MOTIONCUE_BUILD_APPS AND MOTIONCUE_BUILD_PYTHON AND NOT _multi_config)
   if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     add_test(NAME python_sweep_and_tune
              COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python -m pytest -q -p no:cacheprovider

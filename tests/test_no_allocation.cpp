@@ -129,7 +129,7 @@ TEST_CASE("an engine tick with the MPC never allocates, its solves neither, afte
   // The 1 kHz side (playing plans, switching them, posting requests) must not allocate.
   // The solve is not real-time (a worker thread or between ticks offline), but it has its
   // workspace from construction: none after a warm-up either (until 2026-12-25 two constraint
-  // rows were local vectors, 1400 allocations over 800 solves). Both shipped MPCs: the
+  // rows were local vectors, 1400 allocations over the 700 measured solves). Both shipped MPCs: the
   // default and the few-false-cues file (its dead-zone and lateral-budget rows).
   for (const char* file : {"motioncue_mpc.toml", "motioncue_mpc_few_false_cues.toml"}) {
   INFO(file);

@@ -870,7 +870,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--motioncue", help="the motioncue program (same path on every worker; another than this build's "
-                                       "implies --runner process; default build/bin/motioncue, which checks the tunings)")
+                                       "implies --runner process; default: this build's tool, which checks the tunings; "
+                                       "required where the build has none)")
     p.add_argument("--runner", choices=["module", "process"],
                    help="module: each run in the Dask worker's process through the native module (the default); "
                         "process: `motioncue replay` per task (the default with another --motioncue)")

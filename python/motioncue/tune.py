@@ -487,7 +487,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--scheduler", help="an existing Dask scheduler, tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
     p.add_argument("--motioncue", help="the motioncue program (another than this build's implies --runner process; "
-                                       "default build/bin/motioncue, which checks the tunings)")
+                                       "default: this build's tool, which checks the tunings; required where the build has none)")
     p.add_argument("--runner", choices=["module", "process"],
                    help="as python -m motioncue.sweep's: each replay in the worker's process (module, the default) or "
                         "a `motioncue replay` per task (process, the default with another --motioncue)")
