@@ -19,10 +19,12 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs gnuplot with `args` (argv[1..]) in `dir` (empty: this folder), its output to
-// /dev/null when `quiet`. posix_spawnp: PATH is searched by the C library, and the child
-// runs nothing of ours between fork and exec (the replay calls this from worker threads).
-// Returns the spawn error (0: spawned) and sets `status` to waitpid's.
-int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, bool quiet, int& status) {
+// /dev/null when `quiet`, else its standard error to `err_file` where given. posix_spawnp:
+// PATH is searched by the C library, and the child runs nothing of ours between fork and exec
+// (the replay calls this from worker threads). Returns the spawn error (0: spawned) and sets
+// `status` to waitpid's.
+int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, bool quiet, int& status,
+                  const fs::path& err_file = {}) {
   std::vector<char*> argv;
   std::string name = "gnuplot";
   argv.push_back(name.data());
@@ -35,6 +37,8 @@ int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, boo
   if (quiet) {
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  } else if (!err_file.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   }
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
@@ -44,6 +48,17 @@ int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, boo
     if (errno != EINTR) return errno;
   }
   return 0;
+}
+
+// The first lines of gnuplot's messages (its errors name the script's line), for the report.
+std::string first_lines(const fs::path& file, int n) {
+  std::ifstream f(file);
+  std::string line, out;
+  for (int i = 0; i < n && std::getline(f, line); ++i) {
+    if (line.empty()) { --i; continue; }
+    out += (out.empty() ? "" : " / ") + line;
+  }
+  return out;
 }
 
 }  // namespace
@@ -68,13 +83,27 @@ std::string run_gnuplot(const fs::path& script_path, const std::string& script) 
     f << script;
     if (!f) return "cannot write " + script_path.string();
   }
+  // gnuplot's messages go to SCRIPT.log, not to the terminal: its warnings on a flat series
+  // ("empty y range", an axis the drive never moves) are noise in a replay's output. Removed
+  // when gnuplot succeeds; on failure kept, and its first lines are in the message.
+  fs::path log = script_path;
+  log += ".log";
   int status = 0;
-  const int rc = spawn_gnuplot(script_path.parent_path(), {script_path.filename().string()}, /*quiet=*/false, status);
-  if (rc == ENOENT) return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
+  const int rc = spawn_gnuplot(script_path.parent_path(), {script_path.filename().string()}, /*quiet=*/false, status, log);
+  if (rc == ENOENT) {
+    std::error_code ec;
+    fs::remove(log, ec);
+    return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
+  }
   if (rc != 0) return "cannot start gnuplot: " + std::string(std::strerror(rc));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string what = first_lines(log, 3);
     return "gnuplot failed on " + script_path.string() + " (exit status " +
-           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")" +
+           (what.empty() ? std::string() : ": " + what + " (all of it in " + log.string() + ")");
+  }
+  std::error_code ec;
+  fs::remove(log, ec);
   return {};
 }
 
