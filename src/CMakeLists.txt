@@ -101,6 +101,7 @@ add_library(motioncue_tools
   tools/report/timeseries_hdf5.cpp
   tools/report/summary.cpp
   tools/report/figures.cpp
+  tools/report/comparison.cpp
   tools/evaluation/omct.cpp
   tools/evaluation/omct_report.cpp
 )

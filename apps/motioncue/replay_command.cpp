@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "motioncue/tools/comparison.hpp"
 #if MOTIONCUE_WITH_DAEMON
 #include "motioncue/daemon/daemon_config.hpp"
 #include "motioncue/daemon/lcm_log_stream.hpp"
@@ -189,6 +190,25 @@ int run(const ReplayArgs& a) {
     } else if (!a.quiet) {
       if (configs.size() > 1) std::printf("[%s] ", configs[jobs[i].config].file.string().c_str());
       print_summary(results[i], jobs[i].dir, !a.no_figures, report::timeseries_file_name(format_of(a)));
+    }
+  }
+  // Several runs: their figures side by side in OUT/comparison.md and comparison.png (not
+  // when every run failed on bad input: nothing to compare, and no folder is made).
+  if (jobs.size() > 1 && failed < int(jobs.size())) {
+    std::vector<report::ComparisonRun> runs;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      report::ComparisonRun c;
+      c.config = configs.size() > 1 ? config_folder(configs, jobs[i].config) : configs[jobs[i].config].file.stem().string();
+      c.drive = jobs[i].input.name;
+      if (errors[i].empty()) c.summary = results[i];
+      runs.push_back(std::move(c));
+    }
+    const std::string err = report::write_comparison(a.out, runs, !a.no_figures);
+    if (!err.empty()) std::fprintf(stderr, "motioncue: warning: the comparison's figure not drawn: %s\n", err.c_str());
+    if (!a.quiet) {
+      const fs::path out = fs::absolute(a.out);
+      std::printf("comparison of the %zu runs: %s%s\n", jobs.size(), (out / "comparison.md").string().c_str(),
+                  !a.no_figures && err.empty() ? (", " + (out / "comparison.png").string()).c_str() : "");
     }
   }
   return failed == 0 ? 0 : (bad == failed ? 2 : 1);  // bad input only: 2, like any bad file

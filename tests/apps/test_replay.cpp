@@ -280,6 +280,53 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
   REQUIRE(r.status == 0);
   for (const char* c : {"motioncue", "motioncue_aggressive"})
     for (const char* d : {"thesis_case1", "hard_brake"}) CHECK(fs::exists(dir.path / "cmp" / c / d / "summary.json"));
+  // comparison.md: a row per run with that run's own summary.json figures, and the means.
+  {
+    const std::string md = test::read_file(dir.path / "cmp" / "comparison.md");
+    CHECK_FALSE(fs::exists(dir.path / "cmp" / "comparison.png"));  // --no-figures
+    CHECK_FALSE(fs::exists(dir.path / "cmp" / "comparison.md.tmp"));
+    const auto cells_of = [&](const std::string& first, const std::string& second) {
+      std::vector<std::string> cells;
+      std::istringstream lines(md);
+      for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("| " + first + " | " + second + " |", 0) != 0) continue;
+        std::istringstream row(line.substr(1));
+        for (std::string c; std::getline(row, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
+      }
+      return cells;
+    };
+    const auto fmt = [](const char* f, double x) {
+      char b[64];
+      std::snprintf(b, sizeof b, f, x);
+      return std::string(b);
+    };
+    for (const char* c : {"motioncue", "motioncue_aggressive"}) {
+      double sum = 0.0;
+      for (const char* d : {"thesis_case1", "hard_brake"}) {
+        INFO(c << " on " << d);
+        const nlohmann::json j = nlohmann::json::parse(test::read_file(dir.path / "cmp" / c / d / "summary.json"));
+        const auto cells = cells_of(d, c);
+        REQUIRE(cells.size() == 8);
+        const double index = j.at("perception").at("error_index").get<double>();
+        double fc = 0.0, peak_w = 0.0;
+        for (const auto& [axis, v] : j.at("perception").at("axes").items()) {
+          fc += v.at("false_cue_s").get<double>();
+          if (axis[0] == 'w') peak_w = std::max(peak_w, v.at("peak_error_radps").get<double>());
+        }
+        double stroke = 0.0;
+        for (const auto& x : j.at("peak_stroke_use_per_leg")) stroke = std::max(stroke, x.get<double>());
+        CHECK(cells[2] == fmt("%.3f", index));
+        CHECK(cells[3] == fmt("%.2f", fc));
+        CHECK(cells[4] == fmt("%.2f", peak_w * 180.0 / M_PI));
+        CHECK(cells[5] == fmt("%.4f", stroke));
+        CHECK(cells[6] == fmt("%.3f", j.at("guard_active_s").get<double>()));
+        CHECK(cells[7] == fmt("%.0f", j.at("max_leg_force_N").get<double>()));
+        sum += index;
+      }
+      const std::string mean_row = "| " + std::string(c) + " | " + fmt("%.3f", sum / 2) + " |";
+      CHECK_THAT(md, Catch::Contains(mean_row));
+    }
+  }
   // Each equals its single run.
   const Run one = motioncue_cli("replay --quiet --no-figures --config '" + agg + "' --scenario " +
                                     scenario("hard_brake.toml") + " --out '" + (dir.path / "one").string() + "'",
@@ -310,6 +357,48 @@ TEST_CASE("replay: several --config compare configurations on the same drives, i
                                 dir.path);
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--out") && Catch::Contains("is a file"));
+}
+
+TEST_CASE("replay: a comparison draws comparison.png, a rerun without figures removes it, a single run writes none", "[replay][slow]") {
+  test::TempDir dir;
+  const std::string cfg = (test::config_dir() / "motioncue.toml").string(),
+                    agg = (test::config_dir() / "motioncue_aggressive.toml").string();
+  const fs::path out = dir.path / "cmp";
+  const std::string runs = "--plant off --config '" + cfg + "' --config '" + agg + "' --scenario " + scenario("hard_brake.toml") +
+                           " --out '" + out.string() + "'";
+  const Run r = motioncue_cli("replay " + runs, dir.path);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("comparison of the 2 runs") && Catch::Contains("comparison.png"));
+  CHECK_THAT(r.err, !Catch::Contains("warning"));  // gnuplot's own messages stay in its log
+  CHECK(fs::file_size(out / "comparison.png") > 5000);
+  CHECK(fs::exists(out / "comparison.gp"));
+  CHECK_FALSE(fs::exists(out / "comparison.tmp.png"));
+  CHECK_FALSE(fs::exists(out / "comparison.gp.log"));
+  // One row per drive, the error index of each configuration, then its false-cue time.
+  std::istringstream dat(test::read_file(out / "comparison.dat"));
+  std::string header, drive;
+  std::getline(dat, header);
+  double v[4] = {0, 0, 0, 0};
+  dat >> drive >> v[0] >> v[1] >> v[2] >> v[3];
+  CHECK(drive == "\"hard_brake\"");
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json j =
+        nlohmann::json::parse(test::read_file(out / (k == 0 ? "motioncue" : "motioncue_aggressive") / "summary.json"));
+    double fc = 0.0;
+    for (const auto& [axis, a] : j.at("perception").at("axes").items()) fc += a.at("false_cue_s").get<double>();
+    CHECK(v[k] == Approx(j.at("perception").at("error_index").get<double>()).epsilon(1e-5));
+    CHECK(v[2 + k] == Approx(fc).epsilon(1e-5).margin(1e-9));
+  }
+  const Run again = motioncue_cli("replay --no-figures --quiet " + runs, dir.path);
+  REQUIRE(again.status == 0);
+  CHECK_FALSE(fs::exists(out / "comparison.png"));
+  CHECK(fs::exists(out / "comparison.md"));
+  const Run single = motioncue_cli("replay --no-figures --quiet --plant off --scenario " + scenario("hard_brake.toml") +
+                                       " --out '" + (dir.path / "one").string() + "'",
+                                   dir.path);
+  REQUIRE(single.status == 0);
+  CHECK_FALSE(fs::exists(dir.path / "one" / "comparison.md"));
 }
 
 // summary.json is written by nlohmann-json: a scenario file whose path has a tab, quotes, a
