@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <memory>
+#include <chrono>
 #include <mutex>
 #include <thread>
 
@@ -161,6 +162,20 @@ int run(const ReplayArgs& a) {
   std::vector<std::string> errors(jobs.size());
   std::vector<char> bad_input(jobs.size(), 0);  // a ConfigError (exit 2), not a failure of the run (exit 1)
   std::atomic<std::size_t> next{0};
+  // Several runs have no progress bar (one per run would interleave): a line on stderr as
+  // each ends instead, so a long comparison shows where it is.
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto report_done = [&](std::size_t i, const char* how) {
+    if (a.quiet || single) return;
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "motioncue: [%zu/%zu, %.0f s] %s%s%s %s\n", done, jobs.size(), wall,
+                 configs.size() > 1 ? config_folder(configs, jobs[i].config).c_str() : "", configs.size() > 1 ? " on " : "",
+                 jobs[i].input.name.c_str(), how);
+  };
   const unsigned n_threads =
       std::min<unsigned>(unsigned(jobs.size()), a.jobs > 0 ? unsigned(a.jobs) : std::max(1u, std::thread::hardware_concurrency()));
   const auto worker = [&] {  // one engine per run; engines share nothing mutable
@@ -169,11 +184,17 @@ int run(const ReplayArgs& a) {
         report::ReplayOptions o = opt;
         o.out_dir = jobs[i].dir;
         results[i] = report::run_replay(configs[jobs[i].config], jobs[i].input, o);
+        char how[96];
+        std::snprintf(how, sizeof how, "done: error index %.3f, guard active %.3f s", results[i].perception.error_index,
+                      results[i].guard_active_s);
+        report_done(i, how);
       } catch (const ConfigError& e) {
         errors[i] = e.what();  // names the file itself
         bad_input[i] = 1;
+        report_done(i, "failed (the error follows)");
       } catch (const std::exception& e) {
         errors[i] = jobs[i].source + ": " + e.what();
+        report_done(i, "failed (the error follows)");
       }
     }
   };

@@ -371,6 +371,8 @@ TEST_CASE("replay: a comparison draws comparison.png, a rerun without figures re
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("comparison of the 2 runs") && Catch::Contains("comparison.png"));
   CHECK_THAT(r.err, !Catch::Contains("warning"));  // gnuplot's own messages stay in its log
+  // No progress bar for several runs; a line as each ends, with its index.
+  CHECK_THAT(r.err, Catch::Contains("[1/2, ") && Catch::Contains("[2/2, ") && Catch::Contains(" on hard_brake done: error index "));
   CHECK(fs::file_size(out / "comparison.png") > 5000);
   CHECK(fs::exists(out / "comparison.gp"));
   CHECK_FALSE(fs::exists(out / "comparison.tmp.png"));
@@ -392,6 +394,7 @@ TEST_CASE("replay: a comparison draws comparison.png, a rerun without figures re
   }
   const Run again = motioncue_cli("replay --no-figures --quiet " + runs, dir.path);
   REQUIRE(again.status == 0);
+  CHECK(again.err.empty());  // --quiet: not even the progress lines
   CHECK_FALSE(fs::exists(out / "comparison.png"));
   CHECK(fs::exists(out / "comparison.md"));
   const Run single = motioncue_cli("replay --no-figures --quiet --plant off --scenario " + scenario("hard_brake.toml") +
