@@ -162,6 +162,10 @@ int run(const ReplayArgs& a) {
   std::vector<std::string> errors(jobs.size());
   std::vector<char> bad_input(jobs.size(), 0);  // a ConfigError (exit 2), not a failure of the run (exit 1)
   std::atomic<std::size_t> next{0};
+  // A run's configuration as its report folder names it (its file's stem for one).
+  const auto config_label = [&](std::size_t i) {
+    return configs.size() > 1 ? config_folder(configs, jobs[i].config) : configs[jobs[i].config].file.stem().string();
+  };
   // Several runs have no progress bar (one per run would interleave): a line on stderr as
   // each ends instead, so a long comparison shows where it is.
   std::mutex progress_mutex;
@@ -172,8 +176,7 @@ int run(const ReplayArgs& a) {
     const std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::fprintf(stderr, "motioncue: [%zu/%zu, %.0f s] %s%s%s %s\n", done, jobs.size(), wall,
-                 configs.size() > 1 ? config_folder(configs, jobs[i].config).c_str() : "", configs.size() > 1 ? " on " : "",
+    std::fprintf(stderr, "motioncue: [%zu/%zu, %.0f s] %s on %s %s\n", done, jobs.size(), wall, config_label(i).c_str(),
                  jobs[i].input.name.c_str(), how);
   };
   const unsigned n_threads =
@@ -219,7 +222,7 @@ int run(const ReplayArgs& a) {
     std::vector<report::ComparisonRun> runs;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       report::ComparisonRun c;
-      c.config = configs.size() > 1 ? config_folder(configs, jobs[i].config) : configs[jobs[i].config].file.stem().string();
+      c.config = config_label(i);
       c.drive = jobs[i].input.name;
       if (errors[i].empty()) c.summary = results[i];
       runs.push_back(std::move(c));

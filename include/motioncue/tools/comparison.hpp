@@ -21,11 +21,6 @@ struct ComparisonRun {
   std::optional<ReplaySummary> summary;  ///< none: the run failed (its error was reported)
 };
 
-/// The false-cue time summed over the six perceived axes, s.
-double false_cue_time_s(const PerceptionScores& p);
-/// The largest peak perceived angular-rate error of ω_x, ω_y, ω_z, rad/s.
-double peak_rate_error_radps(const PerceptionScores& p);
-
 /// comparison.md's text: a row per run (the drives in the order given, each with the
 /// configurations in theirs), then each configuration's mean error index over the drives
 /// ("–" where one of its runs failed).

@@ -12,21 +12,23 @@ namespace motioncue::report {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// The false-cue time summed over the six perceived axes, s.
 double false_cue_time_s(const PerceptionScores& p) {
   double t = 0.0;
   for (const auto& a : p.axes) t += a.false_cue_time;
   return t;
 }
 
+// The largest peak perceived angular-rate error of ω_x, ω_y, ω_z, rad/s.
 double peak_rate_error_radps(const PerceptionScores& p) {
   double m = 0.0;
   for (int k = 3; k < kPerceptionAxes; ++k) m = std::max(m, p.axes[std::size_t(k)].peak_error);
   return m;
 }
-
-namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 
 std::string num(double x, const char* f) {
   char b[64];
@@ -85,7 +87,7 @@ std::string comparison_markdown(const std::vector<ComparisonRun>& runs) {
       }
       const ReplaySummary& s = *r->summary;
       t += num(s.perception.error_index, "%.3f") + " | " + num(false_cue_time_s(s.perception), "%.2f") + " | " +
-           num(peak_rate_error_radps(s.perception) * kDeg, "%.2f") + " | " + num(peak_stroke(s), "%.4f") + " | " +
+           num(peak_rate_error_radps(s.perception) * kRadToDeg, "%.2f") + " | " + num(peak_stroke(s), "%.4f") + " | " +
            num(s.guard_active_s, "%.3f") + " | " + num(s.max_leg_force_N, "%.0f") + " |\n";
     }
   t += "\n| configuration | mean error index over the " + std::to_string(drives.size()) + " drive(s) |\n|---|---|\n";

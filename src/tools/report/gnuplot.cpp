@@ -54,9 +54,10 @@ int spawn_gnuplot(const fs::path& dir, const std::vector<std::string>& args, boo
 std::string first_lines(const fs::path& file, int n) {
   std::ifstream f(file);
   std::string line, out;
-  for (int i = 0; i < n && std::getline(f, line); ++i) {
-    if (line.empty()) { --i; continue; }
+  for (int kept = 0; kept < n && std::getline(f, line);) {
+    if (line.empty()) continue;
     out += (out.empty() ? "" : " / ") + line;
+    ++kept;
   }
   return out;
 }
@@ -90,13 +91,7 @@ std::string run_gnuplot(const fs::path& script_path, const std::string& script) 
   log += ".log";
   int status = 0;
   const int rc = spawn_gnuplot(script_path.parent_path(), {script_path.filename().string()}, /*quiet=*/false, status, log);
-  if (rc == ENOENT) {
-    std::error_code ec;
-    fs::remove(log, ec);
-    return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
-  }
-  if (rc != 0) return "cannot start gnuplot: " + std::string(std::strerror(rc));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  if (rc == 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {  // gnuplot ran and failed: keep its log
     const std::string what = first_lines(log, 3);
     return "gnuplot failed on " + script_path.string() + " (exit status " +
            std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")" +
@@ -104,6 +99,8 @@ std::string run_gnuplot(const fs::path& script_path, const std::string& script) 
   }
   std::error_code ec;
   fs::remove(log, ec);
+  if (rc == ENOENT) return "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)";
+  if (rc != 0) return "cannot start gnuplot: " + std::string(std::strerror(rc));
   return {};
 }
 
